@@ -1,0 +1,209 @@
+"""Every setting of vlmppi as one pydantic tree.
+
+Values come from (highest first): keyword arguments, ``VLMPPI_*`` environment variables
+(nested with ``__``, e.g. ``VLMPPI_PLANNING__NUM_SAMPLES=256``), a YAML file
+(``config/default.yaml`` unless ``VLMPPI_CONFIG`` names another), then the defaults below.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, Field
+from pydantic_settings import (BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict,
+                               YamlConfigSettingsSource)
+
+from . import REPO_ROOT
+
+Vec4 = tuple[float, float, float, float]
+
+
+class PhysicsConfig(BaseModel):
+    timestep_s: float = Field(0.002, gt=0, description="MuJoCo step (500 Hz)")
+
+
+class RatesConfig(BaseModel):
+    pid_hz: float = Field(50.0, gt=0)
+    mppi_hz: float = Field(20.0, gt=0)
+
+
+class FlightControllerConfig(BaseModel):
+    """The controller inside the sim: body-frame velocity -> attitude -> body rates -> thrusts."""
+    k_vel: float = Field(4.0, gt=0, description="velocity error -> acceleration [1/s]")
+    a_max_xy_mps2: float = Field(5.0, gt=0)
+    a_max_z_mps2: float = Field(5.0, gt=0)
+    tilt_max_rad: float = Field(0.6, gt=0, lt=1.5)
+    k_att: float = Field(12.0, gt=0, description="attitude error -> body rate [1/s]")
+    k_yaw: float = Field(3.0, gt=0)
+    k_rate: float = Field(25.0, gt=0, description="body-rate error -> angular acceleration [1/s]")
+
+
+class VehicleConfig(BaseModel):
+    mass_kg: float = Field(1.0, gt=0)
+    arm_m: float = Field(0.08, gt=0, description="rotor offset along body x and y")
+    rotor_radius_m: float = Field(0.045, gt=0)
+    max_thrust_per_rotor_n: float = Field(6.0, gt=0)
+    yaw_torque_coeff_m: float = Field(0.016, gt=0, description="rotor drag torque / thrust")
+    radius_m: float = Field(0.16, gt=0, description="bounding radius used by the planner's J_coll")
+    flight_controller: FlightControllerConfig = FlightControllerConfig()
+
+
+class WorldConfig(BaseModel):
+    voxel_m: float = Field(0.1, gt=0, le=0.5)
+    padding_m: float = Field(0.5, ge=0, description="grid margin around the scene's geoms")
+    cache_dir: Path = Field(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "vlmppi" / "esdf")
+    scenes_dir: Path = REPO_ROOT / "scenes"
+
+
+class CollisionConfig(BaseModel):
+    hit_cost: float = Field(1.0e4, gt=0, description="J_coll per step with the drone's radius inside an obstacle")
+    eps_nom_m: float = Field(0.15, ge=0, description="nominal safety gap beyond the radius")
+    w_margin: float = Field(400.0, ge=0, description="weight of the nominal-margin violation (squared)")
+    feasible_clearance_m: float = Field(0.0, description="min gap for a candidate to count feasible")
+
+
+class NavConfig(BaseModel):
+    """J_nav: progress to the goal, speed limit, heading; shared by all modes."""
+    w_goal: float = Field(2.0, ge=0, description="per-step distance-to-goal weight")
+    w_terminal: float = Field(10.0, ge=0, description="terminal distance-to-goal weight")
+    w_speed: float = Field(100.0, ge=0, description="weight of (|v| - v_max)_+^2")
+    w_yaw: float = Field(1.0, ge=0, description="heading towards the goal, 1 - cos(yaw error)")
+    w_ctrl: float = Field(0.05, ge=0, description="scale of 1/2 u^T Sigma^-1 u")
+    slow_radius_m: float = Field(1.5, gt=0, description="J_guide fades to zero inside this horizontal distance to the goal")
+
+
+class ShortestParams(BaseModel):
+    w_lat: float = Field(2.0, ge=0, le=100)
+    alpha_fwd: float = Field(3.0, ge=0, le=100)
+
+
+class SafeCenterParams(BaseModel):
+    w_cen: float = Field(0.5, ge=0, le=100)
+    w_clr: float = Field(4.0, ge=0, le=200)
+    d_max_m: float = Field(0.8, gt=0, le=5)
+
+
+class HugParams(BaseModel):
+    w_trk: float = Field(6.0, ge=0, le=100)
+    w_barr: float = Field(40.0, ge=0, le=500)
+    delta_ref_m: float = Field(0.9, ge=0, le=5)
+
+
+class HighFlyParams(BaseModel):
+    w_z: float = Field(8.0, ge=0, le=100)
+    z_ref_m: float = Field(2.1, gt=0, le=10, description="cruise altitude")
+    z_ramp_s: float = Field(1.5, gt=0, description="z_ref(t) reaches the cruise altitude this far into the horizon")
+    descend_radius_m: float = Field(1.8, ge=0, description="horizontal distance to the goal where z_ref returns to the goal's altitude")
+    alpha0: float = Field(3.0, ge=0, le=100, description="forward reward at t=0")
+    alpha_decay: float = Field(0.95, gt=0, le=1, description="alpha(t) = alpha0 * alpha_decay^t")
+    eta_max: float = Field(1.5, ge=0, le=100, description="eta(t) = eta_max * t / H")
+
+
+class AggressiveParams(BaseModel):
+    beta: float = Field(6.0, ge=0, le=100)
+    w_soft: float = Field(300.0, ge=0, le=5000)
+    eps_loose_m: float = Field(0.06, ge=0, le=1)
+
+
+class ModeCommon(BaseModel):
+    v_max_mps: float = Field(1.2, gt=0, le=5)
+    bias: Vec4 = Field((0.0, 0.0, 0.0, 0.0), description="mu_bias [ax_long, ax_lat, az, yaw_rate] in the mission frame")
+    nominal_margin: bool = Field(True, description="J_coll also penalises gaps below eps_nom")
+
+
+class ShortestMode(ModeCommon, ShortestParams):
+    pass
+
+
+class SafeCenterMode(ModeCommon, SafeCenterParams):
+    v_max_mps: float = 1.0
+
+
+class LeftHugMode(ModeCommon, HugParams):
+    bias: Vec4 = (0.0, 1.5, 0.0, 0.0)
+
+
+class RightHugMode(ModeCommon, HugParams):
+    bias: Vec4 = (0.0, -1.5, 0.0, 0.0)
+
+
+class HighFlyMode(ModeCommon, HighFlyParams):
+    bias: Vec4 = (0.0, 0.0, 2.0, 0.0)
+
+
+class AggressiveMode(ModeCommon, AggressiveParams):
+    v_max_mps: float = 2.0
+    nominal_margin: bool = False
+    bias: Vec4 = (1.0, 0.0, 0.0, 0.0)
+
+
+class ModesConfig(BaseModel):
+    shortest: ShortestMode = ShortestMode()
+    safe_center: SafeCenterMode = SafeCenterMode()
+    left_hug: LeftHugMode = LeftHugMode()
+    right_hug: RightHugMode = RightHugMode()
+    high_fly: HighFlyMode = HighFlyMode()
+    aggressive: AggressiveMode = AggressiveMode()
+
+
+class PlanningConfig(BaseModel):
+    device: str = Field("cpu", description="torch device; 'auto' takes cuda when present")
+    num_samples: int = Field(128, ge=1, description="N per mode")
+    horizon: int = Field(32, ge=2, description="H steps")
+    dt_s: float = Field(0.1, gt=0, description="planner step")
+    temperature: float = Field(2.0, gt=0, description="lambda of eq. 4")
+    step_size: float = Field(0.8, gt=0, le=1, description="eta of eq. 3")
+    guide_weight: float = Field(1.0, ge=0, description="lambda of the total cost J = J_nav + J_coll + lambda J_guide")
+    sigma: Vec4 = Field((1.0, 1.0, 0.6, 0.5), description="exploration std [ax, ay, az, yaw_rate]")
+    a_max_mps2: float = Field(3.0, gt=0)
+    yaw_rate_max_rps: float = Field(1.5, gt=0)
+    bias_gamma: float = Field(0.85, gt=0, lt=1, description="gamma of eq. 11")
+    threads: int = Field(0, ge=0, description="torch intra-op threads; 0 keeps torch's choice")
+    nav: NavConfig = NavConfig()
+    collision: CollisionConfig = CollisionConfig()
+
+
+class ControlConfig(BaseModel):
+    kp_pos: float = Field(1.5, ge=0)
+    ki_pos: float = Field(0.1, ge=0)
+    kd_pos: float = Field(0.05, ge=0)
+    kp_yaw: float = Field(2.0, ge=0)
+    lookahead_s: float = Field(0.25, ge=0, description="velocity feed-forward taken this far ahead: about 1/k_vel of the flight controller, to cancel its lag")
+    v_cmd_max_mps: float = Field(3.0, gt=0)
+    yaw_rate_max_rps: float = Field(1.5, gt=0)
+    integral_limit_m_s: float = Field(0.5, ge=0)
+
+
+class MissionConfig(BaseModel):
+    goal_radius_m: float = Field(0.3, gt=0)
+    goal_speed_mps: float = Field(0.3, gt=0)
+    timeout_s: float = Field(60.0, gt=0)
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="VLMPPI_", env_nested_delimiter="__", extra="forbid")
+
+    physics: PhysicsConfig = PhysicsConfig()
+    rates: RatesConfig = RatesConfig()
+    vehicle: VehicleConfig = VehicleConfig()
+    world: WorldConfig = WorldConfig()
+    planning: PlanningConfig = PlanningConfig()
+    modes: ModesConfig = ModesConfig()
+    control: ControlConfig = ControlConfig()
+    mission: MissionConfig = MissionConfig()
+
+    @classmethod
+    def settings_customise_sources(cls, settings_cls: type[BaseSettings], init_settings: PydanticBaseSettingsSource,
+                                   env_settings: PydanticBaseSettingsSource, dotenv_settings: PydanticBaseSettingsSource,
+                                   file_secret_settings: PydanticBaseSettingsSource):
+        path = Path(os.environ.get("VLMPPI_CONFIG", REPO_ROOT / "config" / "default.yaml"))
+        sources = [init_settings, env_settings]
+        if path.is_file():
+            sources.append(YamlConfigSettingsSource(settings_cls, yaml_file=path))
+        return tuple(sources)
+
+
+def load_settings(**overrides) -> Settings:
+    return Settings(**overrides)

@@ -1,0 +1,1 @@
+"""Evaluation: flight metrics (the paper's tables), trials, reports."""

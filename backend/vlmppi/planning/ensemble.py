@@ -1,0 +1,197 @@
+"""The parallel behaviour-aware MPPI ensemble: K modes x N samples x H steps as one tensor batch.
+
+One ``step`` is one MPPI iteration for every mode at once (eq. 2-4 and 11): sample around each mode's
+nominal sequence plus its decaying bias, roll out, score with J_nav + J_coll + lambda J_guide^(k) and the
+control effort, reweight (Boltzmann), update the nominal, roll out the nominal as that mode's optimal
+trajectory and check it against the ESDF. Warm start: the nominal is shifted by the time elapsed
+between calls.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from ..config import ModesConfig, PlanningConfig
+from ..modes import MODES
+from ..world.esdf import Esdf
+from ..world.scene import Mission
+from . import costs
+from .dynamics import rollout
+
+
+@dataclass
+class PlanResult:
+    modes: list[int]  # mode index of each row
+    states: np.ndarray  # (K, H+1, 7) optimal trajectory of each mode, row 0 = the state planned from
+    times: np.ndarray  # (H+1,) seconds from the planning time
+    feasible: np.ndarray  # (K,) bool: the trajectory keeps the drone's hull out of every obstacle
+    min_gap: np.ndarray  # (K,) metres, smallest hull clearance along it
+    cost: np.ndarray  # (K,) cost of each mode's mean sequence before this update
+    compute_ms: float
+
+
+def resolve_device(device: str) -> str:
+    if device == "auto":
+        return "cuda" if torch.cuda.is_available() else "cpu"
+    return device
+
+
+class MppiEnsemble:
+    def __init__(self, cfg: PlanningConfig, modes_cfg: ModesConfig, esdf: Esdf, mission: Mission,
+                 drone_radius_m: float, modes: list[int] | None = None, seed: int = 0,
+                 num_samples: int | None = None, horizon: int | None = None):
+        self.cfg = cfg
+        self.modes_cfg = modes_cfg
+        self.esdf = esdf
+        self.radius = float(drone_radius_m)
+        self.modes = list(range(len(MODES))) if modes is None else list(modes)
+        self.K = len(self.modes)
+        self.N = int(num_samples or cfg.num_samples)
+        self.H = int(horizon or cfg.horizon)
+        self.dt = float(cfg.dt_s)
+        self.device = resolve_device(cfg.device)
+        if cfg.threads:
+            torch.set_num_threads(cfg.threads)
+        dev, f32 = self.device, torch.float32
+        self.gen = torch.Generator(device=dev).manual_seed(int(seed))
+        self.mission = mission
+        self.m = costs.MissionTensors(
+            start=torch.tensor(mission.start, dtype=f32, device=dev),
+            goal=torch.tensor(mission.goal, dtype=f32, device=dev),
+            n_long=torch.tensor(mission.n_long, dtype=f32, device=dev),
+            n_lat=torch.tensor(mission.n_lat, dtype=f32, device=dev),
+        )
+        self.sigma = torch.tensor(cfg.sigma, dtype=f32, device=dev)
+        self.inv_sigma2 = 1.0 / self.sigma ** 2
+        self.u_lo = torch.tensor([-cfg.a_max_mps2] * 3 + [-cfg.yaw_rate_max_rps], dtype=f32, device=dev)
+        self.u_hi = -self.u_lo
+        self.t = torch.arange(1, self.H + 1, dtype=f32, device=dev) * self.dt
+        self.U = torch.zeros(self.K, self.H, 4, dtype=f32, device=dev)
+        self.yaw_goal = float(math.atan2(mission.n_long[1], mission.n_long[0]))
+        self._last_time: float | None = None
+        self.refresh_mode_params()
+
+    # --- parameters --------------------------------------------------------------------------------
+
+    def mode_cfg(self, index: int):
+        return getattr(self.modes_cfg, MODES[index].key)
+
+    def refresh_mode_params(self) -> None:
+        """Re-read the per-mode settings (call after changing ``modes_cfg`` live)."""
+        dev, f32 = self.device, torch.float32
+        mcs = [self.mode_cfg(i) for i in self.modes]
+        self.v_max = torch.tensor([mc.v_max_mps for mc in mcs], dtype=f32, device=dev)[:, None, None]
+        col = self.cfg.collision
+        self.w_margin = torch.tensor([col.w_margin if mc.nominal_margin else 0.0 for mc in mcs],
+                                     dtype=f32, device=dev)[:, None, None]
+        # eq. 11: mu_bias^(k) given in the mission frame [a_long, a_lat, a_z, yaw_rate] -> world
+        nl, nt = self.mission.n_long, self.mission.n_lat
+        bias_w = []
+        for mc in mcs:
+            bl, bt, bz, br = mc.bias
+            a = bl * nl + bt * nt + np.array([0.0, 0.0, bz])
+            bias_w.append([a[0], a[1], a[2], br])
+        decay = self.cfg.bias_gamma ** torch.arange(self.H, dtype=f32, device=dev)
+        self.bias = torch.tensor(bias_w, dtype=f32, device=dev)[:, None, None, :] * decay[None, None, :, None]  # (K,1,H,4)
+
+    # --- one iteration -----------------------------------------------------------------------------
+
+    def shift(self, elapsed_s: float) -> None:
+        """Warm start: advance every nominal sequence by elapsed_s (linear interpolation, last held)."""
+        s = elapsed_s / self.dt
+        if s <= 0:
+            return
+        idx = torch.arange(self.H, dtype=torch.float32, device=self.device) + s
+        i0 = torch.clamp(idx.floor().long(), max=self.H - 1)
+        i1 = torch.clamp(i0 + 1, max=self.H - 1)
+        f = (idx - idx.floor()).clamp(0, 1)[None, :, None]
+        f = torch.where((idx >= self.H - 1)[None, :, None], torch.zeros_like(f), f)
+        self.U = self.U[:, i0] * (1 - f) + self.U[:, i1] * f
+
+    def reset(self) -> None:
+        self.U.zero_()
+        self._last_time = None
+
+    def _score(self, x0: torch.Tensor, u: torch.Tensor) -> torch.Tensor:
+        """Cost (K, S) of control sequences u (K, S, H, 4) from state x0 (7,)."""
+        p, v, yaw = rollout(x0, u, self.dt)
+        m, nav, col = self.m, self.cfg.nav, self.cfg.collision
+        d = self.esdf.query(p)
+        to_goal = m.goal - p
+        dist_goal_h = (to_goal[..., :2] ** 2).sum(-1).sqrt()
+        e_lat = costs.lateral_offset(p, m)
+        r = costs.RolloutBatch(
+            p=p, v=v, yaw=yaw, u=u, d=d, gap=d - self.radius, e_lat=e_lat,
+            e_axis_sq=costs.axis_deviation_sq(p, e_lat, m),
+            speed=(v * v).sum(-1).sqrt(), v_long=v @ m.n_long, to_goal=to_goal,
+            dist_goal=(dist_goal_h ** 2 + to_goal[..., 2] ** 2).sqrt(),
+            fade=torch.clamp(dist_goal_h * (1.0 / nav.slow_radius_m), max=1.0), t=self.t)
+        J = costs.nav_cost(r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal)
+        J = J + costs.collision_cost(r, col.hit_cost, col.eps_nom_m, self.w_margin)
+        J = J + costs.control_cost(u, self.inv_sigma2, nav.w_ctrl)
+        guides = [self._guide(mode, r.row(k), x0, dist_goal_h[k]) for k, mode in enumerate(self.modes)]
+        J = J + self.cfg.guide_weight * r.fade * torch.stack(guides)
+        return J.sum(-1)
+
+    def _guide(self, mode: int, rk: costs.RolloutBatch, x0: torch.Tensor, dist_goal_h: torch.Tensor) -> torch.Tensor:
+        """J_guide of one mode on its own rows of the batch."""
+        mc = self.mode_cfg(mode)
+        key = MODES[mode].key
+        if key == "shortest":
+            return costs.guide_cost_shortest(rk, mc.w_lat, mc.alpha_fwd)
+        if key == "safe_center":
+            return costs.guide_cost_safe_center(rk, mc.w_cen, mc.w_clr, mc.d_max_m)
+        if key in ("left_hug", "right_hug"):
+            side = 1.0 if key == "left_hug" else -1.0
+            return costs.guide_cost_hug(rk, side, mc.w_trk, mc.w_barr, mc.delta_ref_m)
+        if key == "high_fly":
+            z_ref = costs.high_fly_reference(x0[2], mc.z_ref_m, float(self.mission.goal[2]), dist_goal_h,
+                                             self.t, mc.z_ramp_s, mc.descend_radius_m)
+            return costs.guide_cost_high_fly(rk, z_ref, mc.w_z, mc.alpha0, mc.alpha_decay, mc.eta_max,
+                                             self.H * self.dt)
+        if key == "aggressive":
+            return costs.guide_cost_aggressive(rk, mc.beta, mc.w_soft, mc.eps_loose_m)
+        raise KeyError(key)
+
+    @torch.no_grad()
+    def step(self, state: np.ndarray, now_s: float | None = None) -> PlanResult:
+        """One MPPI iteration for every mode from ``state`` = [p, v, yaw] at time ``now_s``."""
+        import time as _time
+        t0 = _time.perf_counter()
+        if now_s is not None:
+            if self._last_time is not None:
+                self.shift(now_s - self._last_time)
+            self._last_time = now_s
+        dev = self.device
+        x0 = torch.as_tensor(np.asarray(state, dtype=np.float32), device=dev)
+        eps = torch.randn(self.K, self.N, self.H, 4, generator=self.gen, device=dev) * self.sigma
+        eps[:, 0] = 0.0  # sample 0 of each mode is its current mean
+        # eq. 11: samples ~ N(U + gamma^t mu_bias, Sigma); U is what MPPI learns on top of the bias
+        mean = self.U + self.bias[:, 0]
+        u = torch.clamp(mean[:, None] + eps, self.u_lo, self.u_hi)
+        S = self._score(x0, u)  # (K, N)
+        w = torch.exp(-(S - S.min(dim=1, keepdim=True).values) / self.cfg.temperature)
+        w = w / w.sum(dim=1, keepdim=True)
+        # eq. 3 on the effective perturbations (after clamping)
+        self.U = self.U + self.cfg.step_size * torch.einsum("kn,knhc->khc", w, u - mean[:, None])
+        u_opt = torch.clamp(self.U + self.bias[:, 0], self.u_lo, self.u_hi)
+        p, v, yaw = rollout(x0, u_opt, self.dt)
+        min_gap = (self.esdf.query(p) - self.radius).min(dim=-1).values
+        traj = torch.cat([x0.expand(self.K, 1, 7), torch.cat([p, v, yaw[..., None]], dim=-1)], dim=1)
+        feasible = min_gap >= self.cfg.collision.feasible_clearance_m
+        out = PlanResult(
+            modes=list(self.modes), states=traj.cpu().numpy().astype(np.float64),
+            times=np.concatenate([[0.0], self.t.cpu().numpy()]).astype(np.float64),
+            feasible=feasible.cpu().numpy(), min_gap=min_gap.cpu().numpy().astype(np.float64),
+            cost=S[:, 0].cpu().numpy().astype(np.float64), compute_ms=0.0)
+        out.compute_ms = (_time.perf_counter() - t0) * 1e3
+        return out
+
+
+def heading_to_goal(mission: Mission) -> float:
+    n = mission.n_long
+    return math.atan2(n[1], n[0])

@@ -1,0 +1,90 @@
+"""A whole headless flight of one mode: scene -> ESDF -> sim vehicle -> ensemble -> loop -> metrics."""
+
+from __future__ import annotations
+
+import csv
+import statistics
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..config import Settings
+from ..eval.metrics import flight_summary
+from ..modes import MODES
+from ..planning.ensemble import MppiEnsemble, heading_to_goal
+from ..sim.vehicle import MujocoVehicle
+from ..world.esdf import Esdf, load_or_build_esdf
+from ..world.scene import Scene, SceneError
+from .mission import FlightResult, MissionLoop
+
+
+def world_for(scene: Scene, settings: Settings) -> Esdf:
+    w = settings.world
+    esdf = load_or_build_esdf(scene, w.voxel_m, w.padding_m, w.cache_dir)
+    check_mission(scene, esdf, settings.vehicle.radius_m)
+    return esdf
+
+
+def check_mission(scene: Scene, esdf: Esdf, radius_m: float) -> None:
+    """Start and goal must lie inside the map and in free space with room for the drone."""
+    for what, p in (("start", scene.mission.start), ("goal", scene.mission.goal)):
+        lo, hi = scene.bounds()
+        if not esdf.contains(p):
+            raise SceneError(f"{what} {fmt(p)} is outside the map {fmt(esdf.lo)} .. {fmt(esdf.hi)}")
+        d = float(esdf.query_np(p[None])[0])
+        if d < radius_m:
+            where = "inside an obstacle" if d < 0 else f"only {d:.2f} m from an obstacle"
+            raise SceneError(f"{what} {fmt(p)} is {where}; the drone needs {radius_m:.2f} m of free space")
+    _ = scene.mission.n_long  # raises when start and goal coincide horizontally
+
+
+def fmt(p) -> str:
+    return "(" + ", ".join(f"{float(x):.2f}" for x in p) + ")"
+
+
+@dataclass
+class Flight:
+    result: FlightResult
+    summary: dict
+
+
+def fly_mode(settings: Settings, scene: Scene, mode: int, seed: int = 0, esdf: Esdf | None = None) -> Flight:
+    esdf = esdf or world_for(scene, settings)
+    yaw0 = heading_to_goal(scene.mission)
+    vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
+    planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m,
+                           seed=seed)
+    loop = MissionLoop(settings=settings, scene=scene, esdf=esdf, vehicle=vehicle, planner=planner, mode=mode)
+    result = loop.run()
+    return Flight(result=result, summary=summarize(result, scene, esdf, settings))
+
+
+def summarize(result: FlightResult, scene: Scene, esdf: Esdf, settings: Settings) -> dict:
+    t, p, v, _ = track_arrays(result)
+    out = {"reached_goal": result.reached_goal, "collided": result.collided, "outcome": result.outcome}
+    if result.contact:
+        out["contact_with"] = result.contact
+    out.update(flight_summary(t, p, v, scene.mission, esdf, settings.vehicle.radius_m))
+    out["planner_ms_median"] = round(statistics.median(result.planner_ms), 3) if result.planner_ms else 0.0
+    return out
+
+
+def track_arrays(result: FlightResult):
+    tr = result.track
+    t = np.array([s.t for s in tr])
+    p = np.array([s.p for s in tr])
+    v = np.array([s.v for s in tr])
+    yaw = np.array([s.yaw for s in tr])
+    return t, p, v, yaw
+
+
+def write_track_csv(result: FlightResult, path: Path) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["t", "x", "y", "z", "vx", "vy", "vz", "yaw", "mode"])
+        for s in result.track:
+            w.writerow([f"{s.t:.4f}", *(f"{x:.4f}" for x in s.p), *(f"{x:.4f}" for x in s.v), f"{s.yaw:.4f}",
+                        MODES[s.mode].key])

@@ -1,0 +1,154 @@
+"""Euclidean signed distance field of a scene, built from its geoms, cached on disk, looked up in torch.
+
+Primitives use their closed-form signed distance (exact outside; union by min). Meshes are taken as
+their convex hull, as MuJoCo's collision does: exact inside from the hull's planes, outside from a
+Euclidean distance transform of the hull's voxels (bounded below by the plane distance).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import torch
+from scipy import ndimage
+from scipy.spatial import ConvexHull
+
+from .scene import Scene, StaticGeom
+
+log = logging.getLogger(__name__)
+ESDF_FORMAT = 2  # bump when the construction changes so stale caches are rebuilt
+
+
+def _sdf_local(g: StaticGeom, q: np.ndarray) -> np.ndarray:
+    """Signed distance of points q (M, 3), already in the geom frame, for a primitive geom."""
+    s = g.size
+    t = g.type
+    if t == mujoco.mjtGeom.mjGEOM_SPHERE:
+        return np.linalg.norm(q, axis=1) - s[0]
+    if t == mujoco.mjtGeom.mjGEOM_BOX:
+        d = np.abs(q) - s[:3]
+        outside = np.linalg.norm(np.maximum(d, 0.0), axis=1)
+        inside = np.minimum(d.max(axis=1), 0.0)
+        return outside + inside
+    if t == mujoco.mjtGeom.mjGEOM_CAPSULE:
+        zc = np.clip(q[:, 2], -s[1], s[1])
+        return np.sqrt(q[:, 0] ** 2 + q[:, 1] ** 2 + (q[:, 2] - zc) ** 2) - s[0]
+    if t == mujoco.mjtGeom.mjGEOM_CYLINDER:
+        dr = np.sqrt(q[:, 0] ** 2 + q[:, 1] ** 2) - s[0]
+        dz = np.abs(q[:, 2]) - s[1]
+        return np.minimum(np.maximum(dr, dz), 0.0) + np.sqrt(np.maximum(dr, 0) ** 2 + np.maximum(dz, 0) ** 2)
+    if t == mujoco.mjtGeom.mjGEOM_ELLIPSOID:
+        # the usual first-order bound: exact on the surface and at the axes, a close underestimate elsewhere
+        k0 = np.linalg.norm(q / s, axis=1)
+        k1 = np.linalg.norm(q / (s * s), axis=1)
+        return np.where(k1 > 1e-12, k0 * (k0 - 1.0) / np.maximum(k1, 1e-12), -s.min())
+    if t == mujoco.mjtGeom.mjGEOM_PLANE:
+        return q[:, 2]  # the half-space below the plane is solid
+    raise ValueError(f"no closed-form distance for geom type {t}")
+
+
+@dataclass
+class Esdf:
+    """A grid of signed distances at lattice nodes ``origin + voxel * (i, j, k)``."""
+    origin: np.ndarray  # (3,)
+    voxel: float
+    grid: np.ndarray  # (nx, ny, nz) float32, metres
+    device: str = "cpu"
+
+    def __post_init__(self):
+        self.shape = np.array(self.grid.shape)
+        g = torch.as_tensor(self.grid, dtype=torch.float32)
+        # the 8 corner values of every cell in one row, so a lookup is one row gather and three lerps
+        nx, ny, nz = (int(v) for v in self.shape)
+        g = torch.nn.functional.pad(g[None, None], (0, 1, 0, 1, 0, 1), mode="replicate")[0, 0]
+        corners = [g[i:i + nx, j:j + ny, k:k + nz] for i in (0, 1) for j in (0, 1) for k in (0, 1)]
+        self._t_cells = torch.stack(corners, dim=-1).reshape(-1, 8).contiguous().to(self.device)
+        self._t_origin = torch.as_tensor(self.origin, dtype=torch.float32, device=self.device)
+        self._t_hi = torch.as_tensor(self.shape - 1 - 1e-4, dtype=torch.float32, device=self.device)
+        self._strides = torch.tensor([ny * nz, nz, 1], dtype=torch.float32, device=self.device)
+
+    @property
+    def lo(self) -> np.ndarray:
+        return self.origin
+
+    @property
+    def hi(self) -> np.ndarray:
+        return self.origin + self.voxel * (self.shape - 1)
+
+    def contains(self, p: np.ndarray) -> bool:
+        return bool(np.all(p >= self.lo) and np.all(p <= self.hi))
+
+    def query(self, points: torch.Tensor) -> torch.Tensor:
+        """Trilinear signed distance at points (..., 3); points outside the grid take the border value."""
+        shape = points.shape[:-1]
+        idx = ((points.reshape(-1, 3) - self._t_origin) * (1.0 / self.voxel)).clamp(min=0.0)
+        idx = torch.minimum(idx, self._t_hi)
+        i0 = idx.floor()
+        f = idx - i0  # (M, 3)
+        cell = (i0 @ self._strides).long()
+        v = self._t_cells.index_select(0, cell).view(-1, 2, 2, 2)  # [x][y][z]
+        v = torch.lerp(v[:, 0], v[:, 1], f[:, 0, None, None])
+        v = torch.lerp(v[:, 0], v[:, 1], f[:, 1, None])
+        v = torch.lerp(v[:, 0], v[:, 1], f[:, 2])
+        return v.reshape(shape)
+
+    def query_np(self, points: np.ndarray) -> np.ndarray:
+        with torch.no_grad():
+            t = torch.as_tensor(np.asarray(points, dtype=np.float32), device=self.device)
+            return self.query(t).cpu().numpy()
+
+
+def _mesh_sdf(g: StaticGeom, pts: np.ndarray, grid_shape: tuple, voxel: float) -> np.ndarray:
+    verts_w = g.vertices @ g.mat.T + g.pos
+    hull = ConvexHull(verts_w)
+    normals, offsets = hull.equations[:, :3], hull.equations[:, 3]
+    plane = (pts @ normals.T + offsets).max(axis=1)  # exact inside, a lower bound outside
+    occ = (plane <= 0).reshape(grid_shape)
+    if not occ.any():
+        return plane
+    edt = ndimage.distance_transform_edt(~occ).reshape(-1) * voxel - 0.5 * voxel
+    return np.where(plane > 0, np.maximum(plane, edt), plane)
+
+
+def build_esdf(scene: Scene, voxel: float, padding: float, device: str = "cpu") -> Esdf:
+    lo, hi = scene.bounds()
+    lo = lo - padding
+    hi = hi + padding
+    n = np.ceil((hi - lo) / voxel).astype(int) + 1
+    axes = [lo[i] + voxel * np.arange(n[i]) for i in range(3)]
+    pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    sdf = np.full(len(pts), np.inf)
+    for g in scene.geoms:
+        if g.type == mujoco.mjtGeom.mjGEOM_MESH:
+            d = _mesh_sdf(g, pts, tuple(n), voxel)
+        else:
+            d = _sdf_local(g, (pts - g.pos) @ g.mat)
+        np.minimum(sdf, d, out=sdf)
+    return Esdf(origin=lo, voxel=voxel, grid=sdf.reshape(tuple(n)).astype(np.float32), device=device)
+
+
+def load_or_build_esdf(scene: Scene, voxel: float, padding: float, cache_dir: Path | None,
+                       device: str = "cpu") -> Esdf:
+    """The scene's ESDF from the disk cache (keyed by its geometry), or built and cached."""
+    key = f"{scene.content_hash}-v{voxel:.4f}-p{padding:.3f}-f{ESDF_FORMAT}.npz"
+    path = Path(cache_dir) / key if cache_dir else None
+    if path is not None and path.is_file():
+        try:
+            z = np.load(path)
+            return Esdf(origin=z["origin"], voxel=float(z["voxel"]), grid=z["grid"], device=device)
+        except Exception as e:  # a torn or foreign file: rebuild
+            log.warning("ESDF cache %s unreadable (%s); rebuilding", path, e)
+    esdf = build_esdf(scene, voxel, padding, device)
+    if path is not None:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(".tmp.npz")
+            np.savez_compressed(tmp, origin=esdf.origin, voxel=esdf.voxel, grid=esdf.grid)
+            tmp.replace(path)
+        except OSError as e:
+            log.warning("cannot write ESDF cache %s: %s", path, e)
+    return esdf
