@@ -58,7 +58,7 @@ class WorldConfig(BaseModel):
 
 
 class CollisionConfig(BaseModel):
-    hit_cost: float = Field(1.0e4, gt=0, description="J_coll per step with the drone's radius inside an obstacle")
+    hit_cost: float = Field(1.0e4, gt=0, description="J_coll per step at or after the drone's radius first reaches an obstacle")
     eps_nom_m: float = Field(0.15, ge=0, description="nominal safety gap beyond the radius")
     w_margin: float = Field(400.0, ge=0, description="weight of the nominal-margin violation (squared)")
     feasible_clearance_m: float = Field(0.0, description="min gap for a candidate to count feasible")
@@ -71,6 +71,7 @@ class NavConfig(BaseModel):
     w_speed: float = Field(100.0, ge=0, description="weight of (|v| - v_max)_+^2")
     w_yaw: float = Field(1.0, ge=0, description="heading towards the goal, 1 - cos(yaw error)")
     w_ctrl: float = Field(0.05, ge=0, description="scale of 1/2 u^T Sigma^-1 u")
+    w_arrive: float = Field(2.0, ge=0, description="weight of (1 - phi) |v|^2: arrive slowly inside the slow radius")
     slow_radius_m: float = Field(1.5, gt=0, description="J_guide fades to zero inside this horizontal distance to the goal")
 
 
@@ -81,8 +82,8 @@ class ShortestParams(BaseModel):
 
 class SafeCenterParams(BaseModel):
     w_cen: float = Field(0.5, ge=0, le=100)
-    w_clr: float = Field(4.0, ge=0, le=200)
-    d_max_m: float = Field(0.8, gt=0, le=5)
+    w_clr: float = Field(5.0, ge=0, le=200)
+    d_max_m: float = Field(1.0, gt=0, le=5)
 
 
 class HugParams(BaseModel):
@@ -93,7 +94,7 @@ class HugParams(BaseModel):
 
 class HighFlyParams(BaseModel):
     w_z: float = Field(8.0, ge=0, le=100)
-    z_ref_m: float = Field(2.1, gt=0, le=10, description="cruise altitude")
+    z_ref_m: float = Field(2.35, gt=0, le=10, description="cruise altitude")
     z_ramp_s: float = Field(1.5, gt=0, description="z_ref(t) reaches the cruise altitude this far into the horizon")
     descend_radius_m: float = Field(1.8, ge=0, description="horizontal distance to the goal where z_ref returns to the goal's altitude")
     alpha0: float = Field(3.0, ge=0, le=100, description="forward reward at t=0")
@@ -130,7 +131,7 @@ class RightHugMode(ModeCommon, HugParams):
 
 
 class HighFlyMode(ModeCommon, HighFlyParams):
-    bias: Vec4 = (0.0, 0.0, 2.0, 0.0)
+    bias: Vec4 = (0.0, 0.0, 1.0, 0.0)
 
 
 class AggressiveMode(ModeCommon, AggressiveParams):
@@ -153,7 +154,7 @@ class PlanningConfig(BaseModel):
     num_samples: int = Field(128, ge=1, description="N per mode")
     horizon: int = Field(32, ge=2, description="H steps")
     dt_s: float = Field(0.1, gt=0, description="planner step")
-    temperature: float = Field(2.0, gt=0, description="lambda of eq. 4")
+    temperature: float = Field(6.0, gt=0, description="lambda of eq. 4")
     step_size: float = Field(0.8, gt=0, le=1, description="eta of eq. 3")
     guide_weight: float = Field(1.0, ge=0, description="lambda of the total cost J = J_nav + J_coll + lambda J_guide")
     sigma: Vec4 = Field((1.0, 1.0, 0.6, 0.5), description="exploration std [ax, ay, az, yaw_rate]")

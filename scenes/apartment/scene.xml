@@ -26,7 +26,7 @@
 
     <!-- a stack of moving boxes across the axis: too tall to pass at 1 m, low enough to overfly -->
     <geom name="boxes_low" type="box" size="0.35 0.6 0.45" pos="2.8 -0.4 0.45" material="cardboard"/>
-    <geom name="boxes_top" type="box" size="0.3 0.5 0.25" pos="2.8 -0.45 1.15" material="cardboard"/>
+    <geom name="boxes_top" type="box" size="0.3 0.5 0.3" pos="2.8 -0.45 1.2" material="cardboard"/>
 
     <!-- sofa against the left wall -->
     <geom name="sofa_seat" type="box" size="1.0 0.45 0.22" pos="2.4 2.0 0.22" material="fabric"/>

@@ -4,7 +4,11 @@ J^(k) = J_nav + J_coll + lambda * phi(x) * J_guide^(k)   (paper eq. 5), plus the
 Each guide cost is written exactly as the paper's eq. 6-10; where the paper leaves a symbol to us
 (z_ref(t), alpha(t), eta(t)) the choice is documented here. phi(x) = clip(d_goal_h / r_slow, 0, 1) is
 ours: the behaviours shape the route, and all fade within r_slow of the goal so every mode can stop
-there (a hug mode would otherwise settle delta_ref beside the goal).
+there (a hug mode would otherwise settle delta_ref beside the goal). A faded reward would act as a
+wall around the goal, so each guide is first lifted by a constant (``guide_offset``) to be >= 0 where
+the drone keeps its speed limit; constants change nothing else, MPPI's weights are shift-invariant.
+
+Vectors come components first: p and v are (3, ..., H); everything else is (..., H).
 """
 
 from __future__ import annotations
@@ -17,74 +21,106 @@ import torch
 @dataclass
 class RolloutBatch:
     """What every cost term reads: the rolled-out states and the quantities derived once from them."""
-    p: torch.Tensor  # (..., H, 3)
-    v: torch.Tensor  # (..., H, 3)
+    p: torch.Tensor  # (3, ..., H)
+    v: torch.Tensor  # (3, ..., H)
     yaw: torch.Tensor  # (..., H)
-    u: torch.Tensor  # (..., H, 4)
     d: torch.Tensor  # (..., H) ESDF signed distance at p (centre of the drone)
     gap: torch.Tensor  # (..., H) d - drone radius: the clearance of the drone's hull
     e_lat: torch.Tensor  # (..., H) signed lateral offset from the mission axis, + = left
     e_axis_sq: torch.Tensor  # (..., H) squared distance from the start-goal line (lateral and vertical)
     speed: torch.Tensor  # (..., H) |v|
     v_long: torch.Tensor  # (..., H) v . n_long
-    to_goal: torch.Tensor  # (..., H, 3) goal - p
+    v_goal: torch.Tensor  # (..., H) v . g / |g|, g = goal - p
     dist_goal: torch.Tensor  # (..., H) |goal - p|
-    fade: torch.Tensor  # (..., H) in [0, 1]: 1 far from the goal, -> 0 at it (scales J_guide)
+    fade: torch.Tensor  # (..., H) phi(x) in [0, 1]: 1 far from the goal, 0 at it
     t: torch.Tensor  # (H,) time into the horizon of each state, seconds (dt .. H dt)
 
-    def row(self, k: int) -> "RolloutBatch":
-        """The batch of mode row k (views, no copies)."""
-        return RolloutBatch(**{f: (getattr(self, f) if f == "t" else getattr(self, f)[k])
-                               for f in self.__dataclass_fields__})
+    def row(self, k: int) -> "RolloutRow":
+        """Mode row k of the batch; fields are sliced when read (views, no copies)."""
+        return RolloutRow(self, k)
+
+
+class RolloutRow:
+    """One mode's rows of a RolloutBatch, sliced lazily: a guide reads only the fields it needs."""
+    __slots__ = ("_batch", "_k")
+
+    def __init__(self, batch: RolloutBatch, k: int):
+        self._batch, self._k = batch, k
+
+    def __getattr__(self, name: str):
+        x = getattr(self._batch, name)
+        if name == "t":
+            return x
+        return x[:, self._k] if name in ("p", "v") else x[self._k]
 
 
 @dataclass
 class MissionTensors:
-    start: torch.Tensor  # (3,)
-    goal: torch.Tensor  # (3,)
-    n_long: torch.Tensor  # (3,)
-    n_lat: torch.Tensor  # (3,)
+    start: tuple[float, float, float]
+    goal: tuple[float, float, float]
+    n_long: tuple[float, float, float]
+    n_lat: tuple[float, float, float]  # z x n_long: points left
 
 
 def lateral_offset(p: torch.Tensor, m: MissionTensors) -> torch.Tensor:
     """e_lat = (p - p_start) . n_lat: positive LEFT of the mission axis."""
-    return (p - m.start) @ m.n_lat
+    return (p[0] - m.start[0]) * m.n_lat[0] + (p[1] - m.start[1]) * m.n_lat[1]
+
+
+def longitudinal_progress(p: torch.Tensor, m: MissionTensors) -> torch.Tensor:
+    return (p[0] - m.start[0]) * m.n_long[0] + (p[1] - m.start[1]) * m.n_long[1]
 
 
 def axis_deviation_sq(p: torch.Tensor, e_lat: torch.Tensor, m: MissionTensors) -> torch.Tensor:
     """||e_lat||^2 of eq. 6-7, the lateral error as a vector: horizontal offset and height above or
     below the start-goal line at the same progress along it."""
-    rel = p - m.start
-    length = torch.linalg.vector_norm((m.goal - m.start)[:2])
-    s = torch.clamp((rel @ m.n_long) / length, 0.0, 1.0)
-    dz = rel[..., 2] - s * (m.goal[2] - m.start[2])
-    return e_lat ** 2 + dz ** 2
+    length = ((m.goal[0] - m.start[0]) ** 2 + (m.goal[1] - m.start[1]) ** 2) ** 0.5
+    s = torch.clamp(longitudinal_progress(p, m) * (1.0 / length), 0.0, 1.0)
+    dz = p[2] - m.start[2] - s * (m.goal[2] - m.start[2])
+    return e_lat * e_lat + dz * dz
 
 
 # --- shared terms -------------------------------------------------------------------------------
 
-def nav_cost(r: RolloutBatch, w_goal: float, w_terminal: float, w_speed: float, v_max: torch.Tensor,
-             w_yaw: float, yaw_goal: torch.Tensor) -> torch.Tensor:
-    """J_nav: distance to the goal each step and at the end, a soft speed limit, heading to the goal.
+def nav_cost(r: RolloutBatch, w_goal: float, w_terminal: float, w_speed: float, v_max,
+             w_yaw: float, yaw_goal: float, w_arrive: float = 0.0) -> torch.Tensor:
+    """J_nav: distance to the goal each step and at the end, a soft speed limit, heading to the goal,
+    and (1 - phi) |v|^2 so that every mode arrives slowly where its guide has faded out.
 
     v_max broadcasts against (..., H) (one limit per mode); yaw_goal is the heading of the goal.
     """
-    cost = w_goal * r.dist_goal + w_speed * torch.clamp(r.speed - v_max, min=0.0) ** 2
-    cost = cost + w_yaw * (1.0 - torch.cos(r.yaw - yaw_goal))
+    over = torch.clamp(r.speed - v_max, min=0.0)
+    cost = w_goal * r.dist_goal + w_speed * over * over + w_yaw * (1.0 - torch.cos(r.yaw - yaw_goal))
+    if w_arrive:
+        cost += (w_arrive * (1.0 - r.fade)) * r.speed * r.speed
     cost[..., -1] += w_terminal * r.dist_goal[..., -1]
     return cost
 
 
-def collision_cost(r: RolloutBatch, hit_cost: float, eps_nom: float, w_margin: torch.Tensor) -> torch.Tensor:
-    """J_coll: a hard penalty for every step the drone's radius overlaps an obstacle, plus the nominal
-    margin (eps_nom - gap)_+^2, weighted per mode (zero for a mode that brings its own margin)."""
-    hit = torch.where(r.gap < 0.0, hit_cost, 0.0)
-    return hit + w_margin * torch.clamp(eps_nom - r.gap, min=0.0) ** 2
+def collisions(d: torch.Tensor, d0: torch.Tensor, step_len: torch.Tensor, radius: float) -> torch.Tensor:
+    """Bool (..., H): the state at step t, or the segment that led to it, is in collision.
+
+    A state collides when the drone's radius reaches into an obstacle (d < r). A segment from a to b
+    can cross a thin wall with both ends free; it is certainly free when the two free balls of radius
+    d(a), d(b) cover it (d(a) + d(b) >= |b - a|), so a segment they do not cover counts as a crossing.
+    Once crashed, a rollout stays crashed: the flag is carried to the end of the horizon, so no cheap
+    path lies through an obstacle."""
+    d_prev = torch.cat([d0.expand(*d.shape[:-1], 1), d[..., :-1]], dim=-1)
+    hit = (d < radius) | (d_prev + d < step_len)
+    return torch.cummax(hit.to(torch.uint8), dim=-1).values.bool()
+
+
+def collision_cost(r: RolloutBatch, hit: torch.Tensor, hit_cost: float, eps_nom: float,
+                   w_margin) -> torch.Tensor:
+    """J_coll: a hard penalty for every step at or after a collision (see ``collisions``), plus the
+    nominal margin (eps_nom - gap)_+^2, weighted per mode (zero for a mode that brings its own)."""
+    short = torch.clamp(eps_nom - r.gap, min=0.0)
+    return hit * hit_cost + w_margin * short * short
 
 
 def control_cost(u: torch.Tensor, inv_sigma2: torch.Tensor, w_ctrl: float) -> torch.Tensor:
-    """1/2 u^T Sigma^-1 u per step (eq. 2), scaled by w_ctrl."""
-    return (0.5 * w_ctrl) * (u * u * inv_sigma2).sum(-1)
+    """1/2 u^T Sigma^-1 u per step (eq. 2), scaled by w_ctrl; u is (4, ..., H), inv_sigma2 (4, 1, ...)."""
+    return (0.5 * w_ctrl) * (u * u * inv_sigma2).sum(0)
 
 
 # --- guide costs, eq. 6-10 -------------------------------------------------------------------------
@@ -101,19 +137,21 @@ def guide_cost_safe_center(r: RolloutBatch, w_cen: float, w_clr: float, d_max_m:
 
 def guide_cost_hug(r: RolloutBatch, side: float, w_trk: float, w_barr: float, delta_ref_m: float) -> torch.Tensor:
     """Eq. 8: w_trk (e_lat - s_k delta_ref)^2 + w_barr max(0, -s_k e_lat)^2; s_k = +1 left, -1 right."""
-    return w_trk * (r.e_lat - side * delta_ref_m) ** 2 + w_barr * torch.clamp(-side * r.e_lat, min=0.0) ** 2
+    err = r.e_lat - side * delta_ref_m
+    wrong = torch.clamp(-side * r.e_lat, min=0.0)
+    return w_trk * err * err + w_barr * wrong * wrong
 
 
-def high_fly_reference(z_now: torch.Tensor, z_cruise: float, z_goal: float, dist_goal_h: torch.Tensor,
+def high_fly_reference(z_now: float, z_cruise: float, z_goal: float, dist_goal_h: torch.Tensor,
                        t: torch.Tensor, z_ramp_s: float, descend_radius_m: float) -> torch.Tensor:
     """z_ref(t): from the current altitude towards the cruise altitude over z_ramp_s of the horizon;
     the cruise altitude itself blends back to the goal's within descend_radius of the goal."""
     if descend_radius_m > 0:
-        s = torch.clamp(dist_goal_h / descend_radius_m, 0.0, 1.0)
+        s = torch.clamp(dist_goal_h * (1.0 / descend_radius_m), 0.0, 1.0)
+        z_target = z_goal + (z_cruise - z_goal) * s
     else:
-        s = torch.ones_like(dist_goal_h)
-    z_target = z_goal + (z_cruise - z_goal) * s
-    ramp = torch.clamp(t / z_ramp_s, max=1.0)
+        z_target = torch.full_like(dist_goal_h, z_cruise)
+    ramp = torch.clamp(t * (1.0 / z_ramp_s), max=1.0)
     return z_now + (z_target - z_now) * ramp
 
 
@@ -126,12 +164,25 @@ def guide_cost_high_fly(r: RolloutBatch, z_ref: torch.Tensor, w_z: float, alpha0
     steps = r.t / r.t[0]
     alpha = alpha0 * alpha_decay ** steps
     eta = eta_max * r.t / horizon_s
-    return w_z * (r.p[..., 2] - z_ref) ** 2 - alpha * r.v_long + eta * r.speed
+    dz = r.p[2] - z_ref
+    return w_z * dz * dz - alpha * r.v_long + eta * r.speed
+
+
+def guide_offset(key: str, params, v_max: float, t: torch.Tensor) -> torch.Tensor | float:
+    """The constant that lifts mode ``key``'s guide cost to >= 0 (for speeds up to v_max)."""
+    if key == "shortest":
+        return params.alpha_fwd * v_max
+    if key == "safe_center":
+        return params.w_clr * params.d_max_m
+    if key == "high_fly":
+        return params.alpha0 * params.alpha_decay ** (t / t[0]) * v_max
+    if key == "aggressive":
+        return params.beta * v_max
+    return 0.0
 
 
 def guide_cost_aggressive(r: RolloutBatch, beta: float, w_soft: float, eps_loose_m: float) -> torch.Tensor:
     """Eq. 10: -beta (v . g)/||g|| + w_soft (eps_loose - d)_+^2, g the direction to the goal and d the
     hull's clearance."""
-    g_unit = r.to_goal / torch.clamp(r.dist_goal[..., None], min=1e-6)
-    v_g = (r.v * g_unit).sum(-1)
-    return -beta * v_g + w_soft * torch.clamp(eps_loose_m - r.gap, min=0.0) ** 2
+    short = torch.clamp(eps_loose_m - r.gap, min=0.0)
+    return -beta * r.v_goal + w_soft * short * short

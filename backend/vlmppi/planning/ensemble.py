@@ -59,18 +59,16 @@ class MppiEnsemble:
         dev, f32 = self.device, torch.float32
         self.gen = torch.Generator(device=dev).manual_seed(int(seed))
         self.mission = mission
-        self.m = costs.MissionTensors(
-            start=torch.tensor(mission.start, dtype=f32, device=dev),
-            goal=torch.tensor(mission.goal, dtype=f32, device=dev),
-            n_long=torch.tensor(mission.n_long, dtype=f32, device=dev),
-            n_lat=torch.tensor(mission.n_lat, dtype=f32, device=dev),
-        )
-        self.sigma = torch.tensor(cfg.sigma, dtype=f32, device=dev)
+        tup = lambda a: tuple(float(x) for x in a)  # noqa: E731
+        self.m = costs.MissionTensors(start=tup(mission.start), goal=tup(mission.goal),
+                                      n_long=tup(mission.n_long), n_lat=tup(mission.n_lat))
+        self.sigma = torch.tensor(cfg.sigma, dtype=f32, device=dev).view(4, 1, 1, 1)
         self.inv_sigma2 = 1.0 / self.sigma ** 2
-        self.u_lo = torch.tensor([-cfg.a_max_mps2] * 3 + [-cfg.yaw_rate_max_rps], dtype=f32, device=dev)
-        self.u_hi = -self.u_lo
+        lim = [cfg.a_max_mps2] * 3 + [cfg.yaw_rate_max_rps]
+        self.u_hi = torch.tensor(lim, dtype=f32, device=dev).view(4, 1, 1, 1)
+        self.u_lo = -self.u_hi
         self.t = torch.arange(1, self.H + 1, dtype=f32, device=dev) * self.dt
-        self.U = torch.zeros(self.K, self.H, 4, dtype=f32, device=dev)
+        self.U = torch.zeros(4, self.K, self.H, dtype=f32, device=dev)  # learned on top of the bias
         self.yaw_goal = float(math.atan2(mission.n_long[1], mission.n_long[0]))
         self._last_time: float | None = None
         self.refresh_mode_params()
@@ -96,7 +94,9 @@ class MppiEnsemble:
             a = bl * nl + bt * nt + np.array([0.0, 0.0, bz])
             bias_w.append([a[0], a[1], a[2], br])
         decay = self.cfg.bias_gamma ** torch.arange(self.H, dtype=f32, device=dev)
-        self.bias = torch.tensor(bias_w, dtype=f32, device=dev)[:, None, None, :] * decay[None, None, :, None]  # (K,1,H,4)
+        self.bias = torch.tensor(bias_w, dtype=f32, device=dev).T[:, :, None] * decay  # (4, K, H)
+        self._offsets = {i: costs.guide_offset(MODES[i].key, self.mode_cfg(i), self.mode_cfg(i).v_max_mps, self.t)
+                         for i in self.modes}
 
     # --- one iteration -----------------------------------------------------------------------------
 
@@ -108,39 +108,53 @@ class MppiEnsemble:
         idx = torch.arange(self.H, dtype=torch.float32, device=self.device) + s
         i0 = torch.clamp(idx.floor().long(), max=self.H - 1)
         i1 = torch.clamp(i0 + 1, max=self.H - 1)
-        f = (idx - idx.floor()).clamp(0, 1)[None, :, None]
-        f = torch.where((idx >= self.H - 1)[None, :, None], torch.zeros_like(f), f)
-        self.U = self.U[:, i0] * (1 - f) + self.U[:, i1] * f
+        f = torch.where(idx >= self.H - 1, 0.0, idx - idx.floor())
+        self.U = self.U[..., i0] * (1 - f) + self.U[..., i1] * f
 
     def reset(self) -> None:
         self.U.zero_()
         self._last_time = None
 
     def _score(self, x0: torch.Tensor, u: torch.Tensor) -> torch.Tensor:
-        """Cost (K, S) of control sequences u (K, S, H, 4) from state x0 (7,)."""
+        """Cost (K, S) of control sequences u (4, K, S, H) from state x0 (7,)."""
         p, v, yaw = rollout(x0, u, self.dt)
         m, nav, col = self.m, self.cfg.nav, self.cfg.collision
-        d = self.esdf.query(p)
-        to_goal = m.goal - p
-        dist_goal_h = (to_goal[..., :2] ** 2).sum(-1).sqrt()
+        d = self.esdf.query_planar(p)
+        gx, gy, gz = m.goal[0] - p[0], m.goal[1] - p[1], m.goal[2] - p[2]
+        dist_h = (gx * gx + gy * gy).sqrt()
+        dist = (dist_h * dist_h + gz * gz).sqrt()
         e_lat = costs.lateral_offset(p, m)
         r = costs.RolloutBatch(
-            p=p, v=v, yaw=yaw, u=u, d=d, gap=d - self.radius, e_lat=e_lat,
+            p=p, v=v, yaw=yaw, d=d, gap=d - self.radius, e_lat=e_lat,
             e_axis_sq=costs.axis_deviation_sq(p, e_lat, m),
-            speed=(v * v).sum(-1).sqrt(), v_long=v @ m.n_long, to_goal=to_goal,
-            dist_goal=(dist_goal_h ** 2 + to_goal[..., 2] ** 2).sqrt(),
-            fade=torch.clamp(dist_goal_h * (1.0 / nav.slow_radius_m), max=1.0), t=self.t)
-        J = costs.nav_cost(r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal)
-        J = J + costs.collision_cost(r, col.hit_cost, col.eps_nom_m, self.w_margin)
-        J = J + costs.control_cost(u, self.inv_sigma2, nav.w_ctrl)
-        guides = [self._guide(mode, r.row(k), x0, dist_goal_h[k]) for k, mode in enumerate(self.modes)]
-        J = J + self.cfg.guide_weight * r.fade * torch.stack(guides)
+            speed=(v * v).sum(0).sqrt(), v_long=v[0] * m.n_long[0] + v[1] * m.n_long[1],
+            v_goal=(v[0] * gx + v[1] * gy + v[2] * gz) / dist.clamp(min=1e-6), dist_goal=dist,
+            fade=torch.clamp(dist_h * (1.0 / nav.slow_radius_m), max=1.0), t=self.t)
+        J = costs.nav_cost(r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal,
+                           nav.w_arrive)
+        hit = costs.collisions(d, self._d0, self._step_lengths(x0, p), self.radius)
+        J += costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, self.w_margin)
+        J += costs.control_cost(u, self.inv_sigma2, nav.w_ctrl)
+        guides = torch.stack([self._guide(mode, r.row(k), float(x0[2]), dist_h[k])
+                              for k, mode in enumerate(self.modes)])
+        J.addcmul_(r.fade, guides, value=self.cfg.guide_weight)
         return J.sum(-1)
 
-    def _guide(self, mode: int, rk: costs.RolloutBatch, x0: torch.Tensor, dist_goal_h: torch.Tensor) -> torch.Tensor:
+    @staticmethod
+    def _step_lengths(x0: torch.Tensor, p: torch.Tensor) -> torch.Tensor:
+        """|p_t - p_(t-1)| (..., H) for positions p (3, ..., H), p_(-1) = x0."""
+        extra = (1,) * (p.dim() - 1)
+        prev = torch.cat([x0[0:3].view(3, *extra).expand(*p.shape[:-1], 1), p[..., :-1]], dim=-1)
+        dp = p - prev
+        return (dp * dp).sum(0).sqrt_()
+
+    def _guide(self, mode: int, rk: costs.RolloutBatch, z_now: float, dist_goal_h: torch.Tensor) -> torch.Tensor:
         """J_guide of one mode on its own rows of the batch."""
         mc = self.mode_cfg(mode)
         key = MODES[mode].key
+        return self._guide_raw(key, mc, rk, z_now, dist_goal_h) + self._offsets[mode]
+
+    def _guide_raw(self, key: str, mc, rk: costs.RolloutBatch, z_now: float, dist_goal_h: torch.Tensor):
         if key == "shortest":
             return costs.guide_cost_shortest(rk, mc.w_lat, mc.alpha_fwd)
         if key == "safe_center":
@@ -149,7 +163,7 @@ class MppiEnsemble:
             side = 1.0 if key == "left_hug" else -1.0
             return costs.guide_cost_hug(rk, side, mc.w_trk, mc.w_barr, mc.delta_ref_m)
         if key == "high_fly":
-            z_ref = costs.high_fly_reference(x0[2], mc.z_ref_m, float(self.mission.goal[2]), dist_goal_h,
+            z_ref = costs.high_fly_reference(z_now, mc.z_ref_m, float(self.mission.goal[2]), dist_goal_h,
                                              self.t, mc.z_ramp_s, mc.descend_radius_m)
             return costs.guide_cost_high_fly(rk, z_ref, mc.w_z, mc.alpha0, mc.alpha_decay, mc.eta_max,
                                              self.H * self.dt)
@@ -168,21 +182,25 @@ class MppiEnsemble:
             self._last_time = now_s
         dev = self.device
         x0 = torch.as_tensor(np.asarray(state, dtype=np.float32), device=dev)
-        eps = torch.randn(self.K, self.N, self.H, 4, generator=self.gen, device=dev) * self.sigma
-        eps[:, 0] = 0.0  # sample 0 of each mode is its current mean
+        self._d0 = self.esdf.query_planar(x0[0:3])
+        eps = torch.randn(4, self.K, self.N, self.H, generator=self.gen, device=dev) * self.sigma
+        eps[:, :, 0] = 0.0  # sample 0 of each mode is its current mean
         # eq. 11: samples ~ N(U + gamma^t mu_bias, Sigma); U is what MPPI learns on top of the bias
-        mean = self.U + self.bias[:, 0]
-        u = torch.clamp(mean[:, None] + eps, self.u_lo, self.u_hi)
+        mean = (self.U + self.bias)[:, :, None]
+        u = torch.clamp(mean + eps, self.u_lo, self.u_hi)
         S = self._score(x0, u)  # (K, N)
-        w = torch.exp(-(S - S.min(dim=1, keepdim=True).values) / self.cfg.temperature)
+        w = torch.exp((S.min(dim=1, keepdim=True).values - S) * (1.0 / self.cfg.temperature))
         w = w / w.sum(dim=1, keepdim=True)
         # eq. 3 on the effective perturbations (after clamping)
-        self.U = self.U + self.cfg.step_size * torch.einsum("kn,knhc->khc", w, u - mean[:, None])
-        u_opt = torch.clamp(self.U + self.bias[:, 0], self.u_lo, self.u_hi)
-        p, v, yaw = rollout(x0, u_opt, self.dt)
-        min_gap = (self.esdf.query(p) - self.radius).min(dim=-1).values
-        traj = torch.cat([x0.expand(self.K, 1, 7), torch.cat([p, v, yaw[..., None]], dim=-1)], dim=1)
-        feasible = min_gap >= self.cfg.collision.feasible_clearance_m
+        self.U = self.U + self.cfg.step_size * (w[:, :, None] * (u - mean)).sum(2)
+        u_opt = torch.clamp((self.U + self.bias)[:, :, None], self.u_lo, self.u_hi)
+        p, v, yaw = rollout(x0, u_opt, self.dt)  # (3, K, 1, H)
+        d_opt = self.esdf.query_planar(p)[:, 0]
+        min_gap = (d_opt - self.radius).min(dim=-1).values
+        crossing = costs.collisions(d_opt, self._d0, self._step_lengths(x0, p)[:, 0], self.radius).any(dim=-1)
+        traj = torch.cat([p[:, :, 0], v[:, :, 0], yaw[None, :, 0]], dim=0).permute(1, 2, 0)  # (K, H, 7)
+        traj = torch.cat([x0.expand(self.K, 1, 7), traj], dim=1)
+        feasible = (min_gap >= self.cfg.collision.feasible_clearance_m) & ~crossing
         out = PlanResult(
             modes=list(self.modes), states=traj.cpu().numpy().astype(np.float64),
             times=np.concatenate([[0.0], self.t.cpu().numpy()]).astype(np.float64),

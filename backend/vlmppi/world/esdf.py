@@ -67,8 +67,8 @@ class Esdf:
         g = torch.nn.functional.pad(g[None, None], (0, 1, 0, 1, 0, 1), mode="replicate")[0, 0]
         corners = [g[i:i + nx, j:j + ny, k:k + nz] for i in (0, 1) for j in (0, 1) for k in (0, 1)]
         self._t_cells = torch.stack(corners, dim=-1).reshape(-1, 8).contiguous().to(self.device)
-        self._t_origin = torch.as_tensor(self.origin, dtype=torch.float32, device=self.device)
-        self._t_hi = torch.as_tensor(self.shape - 1 - 1e-4, dtype=torch.float32, device=self.device)
+        self._origin = torch.as_tensor(self.origin, dtype=torch.float32, device=self.device)
+        self._hi = torch.as_tensor(self.shape - 1 - 1e-4, dtype=torch.float32, device=self.device)
         self._strides = torch.tensor([ny * nz, nz, 1], dtype=torch.float32, device=self.device)
 
     @property
@@ -84,17 +84,20 @@ class Esdf:
 
     def query(self, points: torch.Tensor) -> torch.Tensor:
         """Trilinear signed distance at points (..., 3); points outside the grid take the border value."""
-        shape = points.shape[:-1]
-        idx = ((points.reshape(-1, 3) - self._t_origin) * (1.0 / self.voxel)).clamp(min=0.0)
-        idx = torch.minimum(idx, self._t_hi)
+        return self.query_planar(torch.movedim(points, -1, 0))
+
+    def query_planar(self, p: torch.Tensor) -> torch.Tensor:
+        """The same lookup for points given components first, p (3, ...) (the planner's layout)."""
+        extra = (1,) * (p.dim() - 1)
+        idx = ((p - self._origin.view(3, *extra)) * (1.0 / self.voxel))
+        idx = torch.minimum(idx.clamp_(min=0.0), self._hi.view(3, *extra))
         i0 = idx.floor()
-        f = idx - i0  # (M, 3)
-        cell = (i0 @ self._strides).long()
-        v = self._t_cells.index_select(0, cell).view(-1, 2, 2, 2)  # [x][y][z]
-        v = torch.lerp(v[:, 0], v[:, 1], f[:, 0, None, None])
-        v = torch.lerp(v[:, 0], v[:, 1], f[:, 1, None])
-        v = torch.lerp(v[:, 0], v[:, 1], f[:, 2])
-        return v.reshape(shape)
+        f = idx - i0
+        cell = (i0 * self._strides.view(3, *extra)).sum(0).long()
+        v = self._t_cells.index_select(0, cell.reshape(-1)).view(*cell.shape, 8)  # corners [x][y][z]
+        v = torch.lerp(v[..., 0:4], v[..., 4:8], f[0, ..., None])
+        v = torch.lerp(v[..., 0:2], v[..., 2:4], f[1, ..., None])
+        return torch.lerp(v[..., 0], v[..., 1], f[2])
 
     def query_np(self, points: np.ndarray) -> np.ndarray:
         with torch.no_grad():
