@@ -11,6 +11,7 @@ import os
 from pathlib import Path
 from typing import Literal
 
+import yaml
 from pydantic import BaseModel, Field
 from pydantic_settings import (BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict,
                                YamlConfigSettingsSource)
@@ -82,7 +83,7 @@ class ShortestParams(BaseModel):
 
 class SafeCenterParams(BaseModel):
     w_cen: float = Field(0.5, ge=0, le=100)
-    w_clr: float = Field(5.0, ge=0, le=200)
+    w_clr: float = Field(8.0, ge=0, le=200)
     d_max_m: float = Field(1.0, gt=0, le=5)
 
 
@@ -208,3 +209,30 @@ class Settings(BaseSettings):
 
 def load_settings(**overrides) -> Settings:
     return Settings(**overrides)
+
+
+MACHINE_PATHS = frozenset({"world.cache_dir", "world.scenes_dir"})
+
+
+def settings_yaml(settings: BaseModel, skip: frozenset[str] = frozenset(), prefix: str = "") -> str:
+    """The settings as commented YAML (descriptions become comments): how config/default.yaml is made.
+    ``skip`` names dotted fields to leave out (paths that belong to one machine)."""
+    lines = []
+    pad = "  " * prefix.count(".")
+    for name, field in type(settings).model_fields.items():
+        if prefix + name in skip:
+            continue
+        value = getattr(settings, name)
+        if field.description:
+            lines.append(f"{pad}# {field.description}")
+        if isinstance(value, BaseModel):
+            lines.append(f"{pad}{name}:")
+            lines.append(settings_yaml(value, skip, prefix + name + "."))
+        else:
+            if isinstance(value, Path):
+                value = str(value)
+            if isinstance(value, tuple):
+                value = list(value)
+            dumped = yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
+            lines.append(f"{pad}{name}: {dumped}")
+    return "\n".join(lines)

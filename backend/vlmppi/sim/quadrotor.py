@@ -73,7 +73,8 @@ def build_sim_model(scene: Scene, settings: Settings, start: np.ndarray, yaw: fl
     frame = spec.worldbody.add_frame(pos=list(map(float, start)), quat=list(map(float, quat)))
     spec.attach(child, prefix=DRONE_PREFIX, frame=frame)
     if not spec.lights:
-        spec.worldbody.add_light(name="vlmppi_sun", pos=[0, 0, 10], dir=[0, 0, -1], directional=True)
+        spec.worldbody.add_light(name="vlmppi_sun", pos=[0, 0, 10], dir=[0, 0, -1],
+                                 type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
     model = spec.compile()
     bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, DRONE_PREFIX + "body")
     geoms = np.nonzero(model.geom_bodyid == bid)[0]

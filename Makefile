@@ -1,0 +1,32 @@
+# The README's commands. `make test` and `make demo` set everything up on a fresh machine first.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+UV     := $(PYTHON) -m uv
+SCENE  ?= apartment
+
+.PHONY: setup test demo bench table clean
+
+setup: $(VENV)/.installed
+
+$(VENV)/.installed: pyproject.toml
+	@$(PYTHON) -m uv --version >/dev/null 2>&1 || $(PYTHON) -m pip install -q uv
+	@[ -x $(BIN)/python ] || $(UV) venv -q $(VENV) -p $(PYTHON)
+	$(UV) pip install -q -p $(BIN)/python -e '.[test]'
+	@touch $@
+
+test: setup
+	$(BIN)/python -m pytest
+
+demo: setup
+	$(BIN)/vlmppi table --scene $(SCENE) --trials 1
+
+bench: setup
+	$(BIN)/vlmppi bench
+
+table: setup
+	$(BIN)/vlmppi table --scene apartment --trials 5
+	$(BIN)/vlmppi table --scene office --trials 5
+
+clean:
+	rm -rf $(VENV) build *.egg-info backend/*.egg-info .pytest_cache

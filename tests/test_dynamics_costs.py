@@ -1,0 +1,124 @@
+"""Dynamics against closed form; each guide cost's sign and minimum; the bias decay."""
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from vlmppi.planning import costs
+from vlmppi.planning.dynamics import rollout
+
+
+def test_rollout_matches_constant_acceleration_closed_form():
+    H, dt = 20, 0.1
+    x0 = torch.tensor([1.0, -2.0, 0.5, 0.3, 0.0, -0.1, 0.2])
+    a = torch.tensor([0.5, -1.0, 0.25])
+    r = 0.3
+    u = torch.cat([a, torch.tensor([r])]).view(4, 1).expand(4, H).clone()
+    p, v, yaw = rollout(x0, u, dt)
+    t = torch.arange(1, H + 1) * dt
+    p_exact = x0[0:3, None] + x0[3:6, None] * t + 0.5 * a[:, None] * t ** 2
+    v_exact = x0[3:6, None] + a[:, None] * t
+    assert torch.allclose(p, p_exact, atol=1e-5)
+    assert torch.allclose(v, v_exact, atol=1e-5)
+    assert torch.allclose(yaw, x0[6] + r * t, atol=1e-6)
+
+
+def test_rollout_batches_any_leading_shape():
+    u = torch.randn(4, 6, 128, 32)
+    p, v, yaw = rollout(torch.zeros(7), u, 0.1)
+    assert p.shape == (3, 6, 128, 32) and yaw.shape == (6, 128, 32)
+    # each sample rolls out on its own: compare one against a loop of Euler-exact steps
+    pp, vv = np.zeros(3), np.zeros(3)
+    for h in range(32):
+        a = u[0:3, 2, 7, h].numpy()
+        pp = pp + vv * 0.1 + 0.5 * a * 0.01
+        vv = vv + a * 0.1
+    assert np.allclose(p[:, 2, 7, -1].numpy(), pp, atol=1e-4)
+
+
+def batch(e_lat=0.0, z=1.0, v=(0.0, 0.0, 0.0), d=1.0, gap=None, H=4):
+    """A RolloutBatch of one sample, every quantity given directly (shape (1, H))."""
+    f = lambda x: torch.full((1, H), float(x))  # noqa: E731
+    vx, vy, vz = v
+    speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+    return costs.RolloutBatch(
+        p=torch.stack([f(0), f(e_lat), f(z)]), v=torch.stack([f(vx), f(vy), f(vz)]), yaw=f(0), d=f(d),
+        gap=f(d - 0.16 if gap is None else gap), e_lat=f(e_lat), e_axis_sq=f(e_lat ** 2 + (z - 1.0) ** 2),
+        speed=f(speed), v_long=f(vx), v_goal=f(vx), dist_goal=f(5.0), fade=f(1.0),
+        t=torch.arange(1, H + 1) * 0.1)
+
+
+def scalar(c):
+    return float(c.mean())
+
+
+def test_shortest_minimum_on_axis_and_rewards_forward_speed():
+    c = lambda **k: scalar(costs.guide_cost_shortest(batch(**k), w_lat=2.0, alpha_fwd=3.0))  # noqa: E731
+    assert c(e_lat=0.0) < c(e_lat=0.5) and c(e_lat=0.0) < c(e_lat=-0.5)
+    assert c(e_lat=0.5) == pytest.approx(c(e_lat=-0.5))
+    assert c(v=(1.0, 0, 0)) < c(v=(0.0, 0, 0)) < c(v=(-1.0, 0, 0))
+
+
+def test_safe_center_rewards_clearance_up_to_its_saturation():
+    c = lambda **k: scalar(costs.guide_cost_safe_center(batch(**k), w_cen=0.5, w_clr=8.0, d_max_m=1.0))  # noqa
+    assert c(d=0.3) > c(d=0.6) > c(d=1.0)
+    assert c(d=1.0) == pytest.approx(c(d=2.0))  # saturated
+    assert c(e_lat=0.0) < c(e_lat=0.4)
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_hug_minimum_at_its_side_and_barrier_on_the_other(side):
+    c = lambda e: scalar(costs.guide_cost_hug(batch(e_lat=e), side, w_trk=6.0, w_barr=40.0, delta_ref_m=0.9))  # noqa
+    grid = np.linspace(-2, 2, 401)
+    best = grid[int(np.argmin([c(e) for e in grid]))]
+    assert best == pytest.approx(side * 0.9, abs=0.011)
+    # the one-sided barrier: crossing to the wrong side costs more than the same distance past delta_ref
+    assert c(-side * 0.5) > c(side * 2.3)
+    assert c(side * 0.9) == pytest.approx(0.0)
+
+
+def test_high_fly_tracks_z_ref_and_rewards_progress_early():
+    r = batch(z=2.0)
+    z_ref = costs.high_fly_reference(1.0, 2.0, 1.0, torch.full((1, 4), 5.0), r.t, z_ramp_s=0.2,
+                                     descend_radius_m=1.8)
+    assert torch.allclose(z_ref[0, 1:], torch.tensor(2.0))  # reached the cruise altitude after the ramp
+    assert z_ref[0, 0] == pytest.approx(1.5)  # halfway up the ramp at t = 0.1 of 0.2 s
+    near_goal = costs.high_fly_reference(2.0, 2.4, 1.0, torch.full((1, 4), 0.0), r.t, 0.1, 1.8)
+    assert torch.allclose(near_goal, torch.tensor(1.0))  # back to the goal's altitude at the goal
+    kw = dict(w_z=8.0, alpha0=3.0, alpha_decay=0.95, eta_max=1.5, horizon_s=0.4)
+    at = lambda z, v=(0, 0, 0): costs.guide_cost_high_fly(batch(z=z, v=v), torch.full((1, 4), 2.0), **kw)  # noqa
+    assert scalar(at(2.0)) < scalar(at(1.6)) and scalar(at(2.0)) < scalar(at(2.4))
+    fwd = at(2.0, (1.0, 0, 0))[0]
+    assert fwd[0] < 0  # early in the horizon forward speed pays (alpha large, eta small) ...
+    assert fwd[-1] > fwd[0]  # ... and later the damping eta(t) grows while alpha(t) decays
+
+
+def test_aggressive_rewards_speed_to_goal_and_allows_a_loose_margin():
+    c = lambda **k: scalar(costs.guide_cost_aggressive(batch(**k), beta=6.0, w_soft=300.0, eps_loose_m=0.06))  # noqa
+    assert c(v=(2.0, 0, 0)) < c(v=(1.0, 0, 0)) < c(v=(0.0, 0, 0))
+    assert c(gap=0.06) == pytest.approx(c(gap=0.5))  # nothing to pay beyond eps_loose
+    assert c(gap=0.0) > c(gap=0.06)
+
+
+def test_collisions_catch_thin_walls_and_stay_crashed():
+    d = torch.tensor([[1.0, 0.5, 0.2, 0.2, 0.5]])
+    step = torch.tensor([[0.1, 0.1, 0.1, 0.8, 0.1]])  # the 4th step jumps 0.8 m with 0.2 m free at both ends
+    hit = costs.collisions(d, torch.tensor(1.0), step, radius=0.16)
+    assert hit.tolist() == [[False, False, False, True, True]]
+    hit = costs.collisions(torch.tensor([[1.0, 0.1, 1.0]]), torch.tensor(1.0), torch.full((1, 3), 0.1), 0.16)
+    assert hit.tolist() == [[False, True, True]]
+
+
+def test_bias_decays_as_gamma_to_the_t(settings, apartment, apartment_esdf):
+    from vlmppi.planning.ensemble import MppiEnsemble
+    ens = MppiEnsemble(settings.planning, settings.modes, apartment_esdf, apartment.mission,
+                       settings.vehicle.radius_m)
+    g = settings.planning.bias_gamma
+    k = 2  # left_hug: mu_bias = (0, +a_lat, 0, 0) in the mission frame; the axis is +x, left is +y
+    a_lat = settings.modes.left_hug.bias[1]
+    expected = a_lat * g ** np.arange(ens.H)
+    assert np.allclose(ens.bias[1, k].numpy(), expected, rtol=1e-5)
+    assert np.allclose(ens.bias[0, k].numpy(), 0.0) and np.allclose(ens.bias[2, k].numpy(), 0.0)
+    assert np.allclose(ens.bias[:, 0].numpy(), 0.0)  # shortest has none
