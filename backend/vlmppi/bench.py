@@ -42,7 +42,7 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
     N, H = settings.planning.num_samples, settings.planning.horizon
     paper = _time_steps([ens(N, H)], x, iterations)
     separate = _time_steps([ens(N, H, modes=[k]) for k in range(K)], x, iterations)
-    large = _time_steps([ens(1024, 64)], x, max(20, iterations // 4), warmup=5)
+    large = _time_steps([ens(1024, 64)], x, max(30, iterations // 4), warmup=5)
     med = statistics.median
     res = {
         "paper_size": {"shape": [K, N, H], "median_ms": round(med(paper), 3),

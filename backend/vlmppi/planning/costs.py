@@ -27,13 +27,15 @@ class RolloutBatch:
     d: torch.Tensor  # (..., H) ESDF signed distance at p (centre of the drone)
     gap: torch.Tensor  # (..., H) d - drone radius: the clearance of the drone's hull
     e_lat: torch.Tensor  # (..., H) signed lateral offset from the mission axis, + = left
-    e_axis_sq: torch.Tensor  # (..., H) squared distance from the start-goal line (lateral and vertical)
     speed: torch.Tensor  # (..., H) |v|
     v_long: torch.Tensor  # (..., H) v . n_long
-    v_goal: torch.Tensor  # (..., H) v . g / |g|, g = goal - p
     dist_goal: torch.Tensor  # (..., H) |goal - p|
     fade: torch.Tensor  # (..., H) phi(x) in [0, 1]: 1 far from the goal, 0 at it
     t: torch.Tensor  # (H,) time into the horizon of each state, seconds (dt .. H dt)
+    # needed by one or two modes only: given, or computed on a mode's rows when read there (needs m)
+    e_axis_sq: torch.Tensor | None = None  # (..., H) squared distance from the start-goal line
+    v_goal: torch.Tensor | None = None  # (..., H) v . g / |g|, g = goal - p
+    m: "MissionTensors | None" = None
 
     def row(self, k: int) -> "RolloutRow":
         """Mode row k of the batch; fields are sliced when read (views, no copies)."""
@@ -42,16 +44,23 @@ class RolloutBatch:
 
 class RolloutRow:
     """One mode's rows of a RolloutBatch, sliced lazily: a guide reads only the fields it needs."""
-    __slots__ = ("_batch", "_k")
+    __slots__ = ("_batch", "_k", "__dict__")
 
     def __init__(self, batch: RolloutBatch, k: int):
         self._batch, self._k = batch, k
 
     def __getattr__(self, name: str):
         x = getattr(self._batch, name)
-        if name == "t":
-            return x
-        return x[:, self._k] if name in ("p", "v") else x[self._k]
+        if x is None and name == "e_axis_sq":
+            x = axis_deviation_sq(self.p, self.e_lat, self._batch.m)
+        elif x is None and name == "v_goal":
+            x = goal_speed(self.p, self.v, self.dist_goal, self._batch.m)
+        elif name in ("p", "v"):
+            x = x[:, self._k]
+        elif name not in ("t", "m"):
+            x = x[self._k]
+        object.__setattr__(self, name, x) if name not in self.__slots__ else None
+        return x
 
 
 @dataclass
@@ -78,6 +87,12 @@ def axis_deviation_sq(p: torch.Tensor, e_lat: torch.Tensor, m: MissionTensors) -
     s = torch.clamp(longitudinal_progress(p, m) * (1.0 / length), 0.0, 1.0)
     dz = p[2] - m.start[2] - s * (m.goal[2] - m.start[2])
     return e_lat * e_lat + dz * dz
+
+
+def goal_speed(p: torch.Tensor, v: torch.Tensor, dist_goal: torch.Tensor, m: MissionTensors) -> torch.Tensor:
+    """v . g / |g| with g = goal - p: the speed towards the goal."""
+    vg = v[0] * (m.goal[0] - p[0]) + v[1] * (m.goal[1] - p[1]) + v[2] * (m.goal[2] - p[2])
+    return vg / dist_goal.clamp(min=1e-6)
 
 
 # --- shared terms -------------------------------------------------------------------------------

@@ -126,10 +126,8 @@ class MppiEnsemble:
         e_lat = costs.lateral_offset(p, m)
         r = costs.RolloutBatch(
             p=p, v=v, yaw=yaw, d=d, gap=d - self.radius, e_lat=e_lat,
-            e_axis_sq=costs.axis_deviation_sq(p, e_lat, m),
-            speed=(v * v).sum(0).sqrt(), v_long=v[0] * m.n_long[0] + v[1] * m.n_long[1],
-            v_goal=(v[0] * gx + v[1] * gy + v[2] * gz) / dist.clamp(min=1e-6), dist_goal=dist,
-            fade=torch.clamp(dist_h * (1.0 / nav.slow_radius_m), max=1.0), t=self.t)
+            speed=(v * v).sum(0).sqrt(), v_long=v[0] * m.n_long[0] + v[1] * m.n_long[1], dist_goal=dist,
+            fade=torch.clamp(dist_h * (1.0 / nav.slow_radius_m), max=1.0), t=self.t, m=m)
         J = costs.nav_cost(r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal,
                            nav.w_arrive)
         hit = costs.collisions(d, self._d0, self._step_lengths(x0, p), self.radius)
