@@ -150,3 +150,57 @@ mission:
   goal_radius_m: 0.3
   goal_speed_mps: 0.3
   timeout_s: 60.0
+camera:
+  width: 640
+  height: 480
+  # focal length, pixels
+  fx: 380.0
+  fy: 380.0
+  # principal point, pixels from the left
+  cx: 320.0
+  # principal point, pixels from the top
+  cy: 240.0
+  # camera position in the body frame
+  t_bc_m: [0.09, 0.0, 0.02]
+  # camera tilted down by this much from the body x axis
+  pitch_deg: 10.0
+  # delta_near: waypoints closer than this (z_c) are not drawn
+  near_m: 0.05
+  # render shadows (about 4x slower)
+  shadows: false
+  # overlay polyline width
+  line_width_px: 4
+grounding:
+  selector: offline
+  # a selector answer later than this is a failure
+  timeout_s: 15.0
+  # ask again this often while the instruction stands
+  requery_s: 5.0
+  # then the vehicle holds position
+  max_consecutive_failures: 3
+  instruction_max_chars: 500
+  # latency estimate before any answer was measured
+  latency_prior_s: 2.5
+  # MPPI iterations planning the candidates from the predicted state
+  query_iterations: 8
+  offline:
+    # synthetic latency applied in sim time
+    latency_s: 2.5
+    # below this the instruction fits no mode
+    min_similarity: 0.3
+  openai:
+    # any OpenAI-compatible server: vLLM, Ollama, llama.cpp
+    base_url: https://api.openai.com/v1
+    model: gpt-4o-mini
+    # or OPENAI_API_KEY; a local server may take any value
+    api_key: null
+    # ask for a JSON schema; off for servers that reject it
+    structured_output: true
+    jpeg_quality: 85
+  gemini:
+    model: gemini-2.5-flash
+    # or GEMINI_API_KEY
+    api_key: null
+    # override the API endpoint (a proxy or a test server)
+    base_url: null
+    jpeg_quality: 85

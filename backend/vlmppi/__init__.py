@@ -1,6 +1,10 @@
 """vlmppi: language-conditioned drone navigation with a six-mode MPPI ensemble."""
 
+import os
 from pathlib import Path
+
+# MuJoCo picks its GL backend when first imported: headless EGL unless the user chose (e.g. osmesa)
+os.environ.setdefault("MUJOCO_GL", "egl")
 
 __version__ = "0.1.0"
 

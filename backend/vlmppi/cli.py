@@ -32,26 +32,69 @@ def _load(args):
     return settings, scene
 
 
+def _settings_with_selector(settings, args):
+    if getattr(args, "selector", None):
+        settings.grounding.selector = args.selector
+    if getattr(args, "latency", None) is not None:
+        settings.grounding.offline.latency_s = args.latency
+    return settings
+
+
 def cmd_fly(args) -> int:
+    from .grounding.scheduler import InstructionError
+    from .grounding.selectors import SelectorError, make_selector
     from .modes import resolve_mode
-    from .runtime.flight import fly_mode, world_for, write_track_csv
+    from .runtime.flight import fly_language, fly_mode, world_for, write_track_csv
+    language = args.prompt is not None or bool(args.at)
+    if language and args.mode is not None:
+        raise UsageError("give either --mode (MPPI alone) or --prompt/--at (language-conditioned), not both")
     try:
-        mode = resolve_mode(args.mode)
+        mode = resolve_mode(args.mode if args.mode is not None else "shortest")
     except ValueError as e:
         raise UsageError(str(e)) from None
     settings, scene = _load(args)
+    _settings_with_selector(settings, args)
     if args.timeout is not None:
         settings.mission.timeout_s = args.timeout
-    esdf = world_for(scene, settings)
-    flight = fly_mode(settings, scene, mode.index, seed=args.seed, esdf=esdf)
+    if language:
+        instructions = ([(0.0, args.prompt)] if args.prompt is not None else []) + [(float(t), x) for t, x in args.at]
+        try:
+            selector = make_selector(settings)
+            esdf = world_for(scene, settings)
+            flight = fly_language(settings, scene, instructions, selector=selector, seed=args.seed, esdf=esdf)
+        except (InstructionError, SelectorError) as e:
+            raise UsageError(str(e)) from None
+        out = {"scene": scene.name, "selector": selector.name, "seed": args.seed, **flight.summary}
+    else:
+        esdf = world_for(scene, settings)
+        flight = fly_mode(settings, scene, mode.index, seed=args.seed, esdf=esdf)
+        out = {"scene": scene.name, "mode": mode.key, "seed": args.seed, **flight.summary}
     if args.out:
         write_track_csv(flight.result, args.out)
-    out = {"scene": scene.name, "mode": mode.key, "seed": args.seed, **flight.summary}
     if args.json:
         print(json.dumps(out))
     else:
         for k, v in out.items():
             print(f"{k:>24}: {v}")
+    return 0
+
+
+def cmd_ground(args) -> int:
+    from .grounding.scheduler import InstructionError
+    from .grounding.selectors import SelectorError
+    from .runtime.ground import ground
+    settings, scene = _load(args)
+    _settings_with_selector(settings, args)
+    try:
+        res = ground(settings, scene, args.prompt, overlay_path=args.overlay, seed=args.seed)
+    except (InstructionError, SelectorError) as e:
+        raise UsageError(str(e)) from None
+    payload = res[0] if len(res) == 1 else res
+    if args.json:
+        print(json.dumps(payload))
+    else:
+        for r in res:
+            print(f"{r['prompt']!r} -> {r['index']} {r['key']} ({r['outcome']}, {r['latency_s']:.3f} s): {r['reason']}")
     return 0
 
 
@@ -98,12 +141,26 @@ def build_parser() -> argparse.ArgumentParser:
 
     f = sub.add_parser("fly", help="fly one mode headless (MuJoCo, SimClock)")
     _scene_args(f)
-    f.add_argument("--mode", default="shortest", help="mode key or index 0-5")
+    f.add_argument("--mode", help="mode key or index 0-5 (default shortest), flown by MPPI alone")
+    f.add_argument("--prompt", help="fly language-conditioned from this instruction")
+    f.add_argument("--at", nargs=2, action="append", default=[], metavar=("T", "TEXT"),
+                   help="at sim time T seconds, give the selector a new instruction (repeatable)")
+    f.add_argument("--selector", choices=["offline", "openai", "gemini"])
+    f.add_argument("--latency", type=float, help="the offline selector's synthetic latency, seconds")
     f.add_argument("--seed", type=int, default=0)
     f.add_argument("--timeout", type=float, help="sim seconds before the flight is called a timeout")
     f.add_argument("--out", help="write the flown track as CSV")
     f.add_argument("--json", action="store_true", help="last stdout line is one JSON object")
     f.set_defaults(fn=cmd_fly)
+
+    g = sub.add_parser("ground", help="plan the candidates at the start, draw the overlay, ask the selector")
+    _scene_args(g)
+    g.add_argument("--prompt", action="append", required=True, help="an instruction (repeatable)")
+    g.add_argument("--selector", choices=["offline", "openai", "gemini"])
+    g.add_argument("--overlay", help="save the overlay image (PNG)")
+    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--json", action="store_true", help="last stdout line: one JSON object, or a list for many prompts")
+    g.set_defaults(fn=cmd_ground)
 
     b = sub.add_parser("bench", help="planner and flight benchmarks")
     b.add_argument("--iterations", type=int, default=200)

@@ -184,6 +184,54 @@ class MissionConfig(BaseModel):
     timeout_s: float = Field(60.0, gt=0)
 
 
+class CameraConfig(BaseModel):
+    """The FPV camera: pinhole intrinsics and the body -> camera extrinsics (paper III-C)."""
+    width: int = Field(640, ge=16, le=4096)
+    height: int = Field(480, ge=16, le=4096)
+    fx: float = Field(380.0, gt=0, description="focal length, pixels")
+    fy: float = Field(380.0, gt=0)
+    cx: float = Field(320.0, description="principal point, pixels from the left")
+    cy: float = Field(240.0, description="principal point, pixels from the top")
+    t_bc_m: tuple[float, float, float] = Field((0.09, 0.0, 0.02), description="camera position in the body frame")
+    pitch_deg: float = Field(10.0, ge=-90, le=90, description="camera tilted down by this much from the body x axis")
+    near_m: float = Field(0.05, gt=0, description="delta_near: waypoints closer than this (z_c) are not drawn")
+    shadows: bool = Field(False, description="render shadows (about 4x slower)")
+    line_width_px: int = Field(4, ge=1, le=20, description="overlay polyline width")
+
+
+class OfflineSelectorConfig(BaseModel):
+    latency_s: float = Field(2.5, ge=0, description="synthetic latency applied in sim time")
+    min_similarity: float = Field(0.3, ge=-1, le=1, description="below this the instruction fits no mode")
+
+
+class OpenAISelectorConfig(BaseModel):
+    base_url: str = Field("https://api.openai.com/v1", description="any OpenAI-compatible server: vLLM, Ollama, llama.cpp")
+    model: str = "gpt-4o-mini"
+    api_key: str | None = Field(None, description="or OPENAI_API_KEY; a local server may take any value")
+    structured_output: bool = Field(True, description="ask for a JSON schema; off for servers that reject it")
+    jpeg_quality: int = Field(85, ge=10, le=100)
+
+
+class GeminiSelectorConfig(BaseModel):
+    model: str = "gemini-2.5-flash"
+    api_key: str | None = Field(None, description="or GEMINI_API_KEY")
+    base_url: str | None = Field(None, description="override the API endpoint (a proxy or a test server)")
+    jpeg_quality: int = Field(85, ge=10, le=100)
+
+
+class GroundingConfig(BaseModel):
+    selector: Literal["offline", "openai", "gemini"] = "offline"
+    timeout_s: float = Field(15.0, gt=0, description="a selector answer later than this is a failure")
+    requery_s: float = Field(5.0, gt=0, description="ask again this often while the instruction stands")
+    max_consecutive_failures: int = Field(3, ge=1, description="then the vehicle holds position")
+    instruction_max_chars: int = Field(500, ge=1)
+    latency_prior_s: float = Field(2.5, ge=0, description="latency estimate before any answer was measured")
+    query_iterations: int = Field(8, ge=1, description="MPPI iterations planning the candidates from the predicted state")
+    offline: OfflineSelectorConfig = OfflineSelectorConfig()
+    openai: OpenAISelectorConfig = OpenAISelectorConfig()
+    gemini: GeminiSelectorConfig = GeminiSelectorConfig()
+
+
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="VLMPPI_", env_nested_delimiter="__", extra="forbid")
 
@@ -195,6 +243,8 @@ class Settings(BaseSettings):
     modes: ModesConfig = ModesConfig()
     control: ControlConfig = ControlConfig()
     mission: MissionConfig = MissionConfig()
+    camera: CameraConfig = CameraConfig()
+    grounding: GroundingConfig = GroundingConfig()
 
     @classmethod
     def settings_customise_sources(cls, settings_cls: type[BaseSettings], init_settings: PydanticBaseSettingsSource,

@@ -101,15 +101,17 @@ class MppiEnsemble:
     # --- one iteration -----------------------------------------------------------------------------
 
     def shift(self, elapsed_s: float) -> None:
-        """Warm start: advance every nominal sequence by elapsed_s (linear interpolation, last held)."""
+        """Warm start: advance every nominal sequence by elapsed_s (linear interpolation); what the
+        old sequence does not cover starts at zero (no acceleration beyond the bias)."""
         s = elapsed_s / self.dt
         if s <= 0:
             return
+        U = torch.cat([self.U, torch.zeros_like(self.U[..., :1])], dim=-1)  # index H = zero
         idx = torch.arange(self.H, dtype=torch.float32, device=self.device) + s
-        i0 = torch.clamp(idx.floor().long(), max=self.H - 1)
-        i1 = torch.clamp(i0 + 1, max=self.H - 1)
-        f = torch.where(idx >= self.H - 1, 0.0, idx - idx.floor())
-        self.U = self.U[..., i0] * (1 - f) + self.U[..., i1] * f
+        i0 = torch.clamp(idx.floor().long(), max=self.H)
+        i1 = torch.clamp(i0 + 1, max=self.H)
+        f = idx - idx.floor()
+        self.U = U[..., i0] * (1 - f) + U[..., i1] * f
 
     def reset(self) -> None:
         self.U.zero_()

@@ -60,6 +60,40 @@ def fly_mode(settings: Settings, scene: Scene, mode: int, seed: int = 0, esdf: E
     return Flight(result=result, summary=summarize(result, scene, esdf, settings))
 
 
+def fly_language(settings: Settings, scene: Scene, instructions: list[tuple[float, str]], selector=None,
+                 seed: int = 0, esdf: Esdf | None = None, always_render: bool = False) -> Flight:
+    """A language-conditioned flight: instructions [(t, text)] go to the selector at those sim times."""
+    from ..grounding.camera import PinholeCamera
+    from ..grounding.scheduler import GroundingScheduler, check_instruction
+    from ..grounding.selectors import make_selector
+    for _, text in instructions:
+        check_instruction(text, settings.grounding.instruction_max_chars)
+    esdf = esdf or world_for(scene, settings)
+    selector = selector or make_selector(settings)
+    yaw0 = heading_to_goal(scene.mission)
+    vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
+    r = settings.vehicle.radius_m
+    planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
+    query_planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
+    grounding = GroundingScheduler(settings.grounding, selector, PinholeCamera.from_config(settings.camera),
+                                   sim_time=True, line_width=settings.camera.line_width_px,
+                                   always_render=always_render)
+    loop = MissionLoop(settings=settings, scene=scene, esdf=esdf, vehicle=vehicle, planner=planner,
+                       mode=MODES.index(MODES[0]), grounding=grounding, query_planner=query_planner,
+                       instructions=sorted(instructions))
+    try:
+        result = loop.run()
+    finally:
+        vehicle.close()
+    summary = summarize(result, scene, esdf, settings)
+    summary["modes"] = result.modes
+    lat = [d["latency_s"] for d in result.decisions if d["outcome"] == "ok" and d["latency_s"] is not None]
+    summary["selector_latency_s_mean"] = round(float(np.mean(lat)), 3) if lat else None
+    summary["decisions"] = len(result.decisions)
+    summary["final_mode"] = MODES[loop.mode].key
+    return Flight(result=result, summary=summary)
+
+
 def summarize(result: FlightResult, scene: Scene, esdf: Esdf, settings: Settings) -> dict:
     t, p, v, _ = track_arrays(result)
     out = {"reached_goal": result.reached_goal, "collided": result.collided, "outcome": result.outcome}

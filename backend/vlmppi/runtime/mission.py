@@ -37,6 +37,8 @@ class FlightResult:
     track: list[TrackSample]
     planner_ms: list[float]
     contact: str | None = None
+    modes: list[dict] = field(default_factory=list)  # timeline of selected modes: {t, key, source}
+    decisions: list[dict] = field(default_factory=list)  # the selector log
 
     @property
     def reached_goal(self) -> bool:
@@ -56,6 +58,9 @@ class MissionLoop:
     planner: MppiEnsemble
     mode: int = 0
     clock: object = field(default_factory=SimClock)
+    grounding: object | None = None  # a GroundingScheduler: language-conditioned flight
+    query_planner: MppiEnsemble | None = None  # plans the candidates shown to the selector
+    instructions: list = field(default_factory=list)  # [(t, text)] given to the selector at sim time t
 
     def __post_init__(self):
         s = self.settings
@@ -71,21 +76,92 @@ class MissionLoop:
         self.track: list[TrackSample] = []
         self.planner_ms: list[float] = []
         self.outcome: str | None = None
+        self.mode_source = "fixed" if self.grounding is None else "selector"
+        self.locked = False
+        # with a selector the drone waits at the start for its first decision (paper: active time excludes it)
+        self.flight_state = "flying" if self.grounding is None else "waiting"
+        self.hold_point: np.ndarray | None = None
+        self.timeline: list[dict] = [{"t": 0.0, "key": MODES[self.mode].key, "source": self.mode_source}]
+        self.camera = None
+        if self.grounding is not None:
+            self.camera = self.grounding.camera
 
     @property
     def row(self) -> int:
         return self.planner.modes.index(self.mode)
 
     def reference(self) -> Reference:
+        if self.flight_state in ("waiting", "holding"):
+            hover = np.concatenate([self.hold_point, [0.0, 0.0, 0.0], [self._hold_yaw]])
+            return Reference(t0=0.0, times=np.array([0.0, 1e9]), states=np.stack([hover, hover]))
         return Reference(t0=self.plan_t, times=self.plan.times, states=self.plan.states[self.row])
+
+    # --- mode changes -------------------------------------------------------------------------------
+
+    def set_mode(self, index: int, source: str, t: float) -> None:
+        if index != self.mode or source != self.mode_source:
+            self.timeline.append({"t": round(t, 3), "key": MODES[index].key, "source": source})
+        self.mode, self.mode_source = index, source
+
+    def hold(self, st: VehicleState, why: str) -> None:
+        if self.flight_state != "holding":
+            self.hold_point, self._hold_yaw = st.p.copy(), st.yaw
+            self.flight_state = "holding"
+            self.hold_reason = why
+
+    def resume(self) -> None:
+        if self.flight_state in ("holding", "waiting"):
+            self.flight_state = "flying"
+
+    def _ground(self, st: VehicleState) -> None:
+        g = self.grounding
+        d = g.poll(st.t)
+        if d is not None:
+            if d.outcome == "ok":
+                if not self.locked:
+                    self.set_mode(d.index, "selector", st.t)
+                self.resume()
+            elif g.holding:
+                self.hold(st, f"{g.failures_in_row} selector failures in a row, last: {d.outcome}")
+        if g.due(st.t):
+            self._query(st)
+
+    def _query(self, st: VehicleState) -> None:
+        g = self.grounding
+        L = g.latency_estimate_s
+        if self.flight_state in ("waiting", "holding"):
+            x_pred = np.concatenate([self.hold_point, [0.0, 0.0, 0.0], [self._hold_yaw]])
+        else:
+            x_pred = self.reference().sample(st.t + L)  # along the trajectory being flown
+        qp = self.query_planner
+        qp.U = self.planner.U.clone()
+        qp.shift(L)
+        for _ in range(self.settings.grounding.query_iterations):
+            cand = qp.step(x_pred)
+        from ..grounding.selectors.base import Candidates
+        m = self.scene.mission
+        candidates = Candidates(states=cand.states, feasible=cand.feasible, min_gap=cand.min_gap,
+                                mission_start=m.start, n_lat=m.n_lat, n_long=m.n_long)
+        image = None
+        if (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):
+            image = self.vehicle.render_fpv()
+        g.query(st.t, candidates, image, st.R, st.p, x_pred, self.mode)
+
+    # --- the loop -----------------------------------------------------------------------------------
 
     def tick(self) -> None:
         """One slice: plan and track if due, then advance the vehicle."""
         st = self.vehicle.state()
+        if self.hold_point is None:
+            self.hold_point, self._hold_yaw = st.p.copy(), st.yaw
+        while self.instructions and self.instructions[0][0] <= st.t:
+            self.grounding.set_instruction(self.instructions.pop(0)[1])
         if self.step_count % self.plan_every == 0:
             self.plan = self.planner.step(st.x, now_s=st.t)
             self.plan_t = st.t
             self.planner_ms.append(self.plan.compute_ms)
+            if self.grounding is not None:
+                self._ground(st)
         if self.step_count % self.pid_every == 0:
             v_b, r = self.tracker.update(st.t, st.p, st.yaw, self.reference(), self.pid_every * self.dt_phys)
             self.vehicle.command(v_b, r)
@@ -110,5 +186,10 @@ class MissionLoop:
             self.tick()
         st = self.vehicle.state()
         self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
+        decisions = []
+        if self.grounding is not None:
+            self.grounding.close()
+            decisions = [d.as_dict() for d in self.grounding.decisions]
         return FlightResult(outcome=self.outcome, track=self.track, planner_ms=self.planner_ms,
-                            contact=getattr(self.vehicle, "contact_geom", None))
+                            contact=getattr(self.vehicle, "contact_geom", None), modes=self.timeline,
+                            decisions=decisions)

@@ -46,7 +46,7 @@ def drone_spec(v: VehicleConfig) -> mujoco.MjSpec:
       <geom name="camera_pod" type="sphere" size="0.018" pos="0.065 0 0" mass="0" rgba="0.05 0.05 0.05 1"/>
       {''.join(rotors)}
       <site name="imu" pos="0 0 0"/>
-      <camera name="fpv" pos="0.07 0 0.0" xyaxes="0 -1 0 0 0 1" fovy="70"/>
+      <camera name="fpv" pos="0.09 0 0.02" xyaxes="0 -1 0 0 0 1"/>
     </body>
   </worldbody>
   <actuator>{acts}</actuator>
@@ -69,6 +69,9 @@ def build_sim_model(scene: Scene, settings: Settings, start: np.ndarray, yaw: fl
     spec = load_spec(scene.path)
     spec.option.timestep = settings.physics.timestep_s
     child = drone_spec(settings.vehicle)
+    from ..grounding.camera import rotation_camera_from_body
+    from .render import configure_camera
+    configure_camera(child.camera("fpv"), settings.camera, rotation_camera_from_body(settings.camera.pitch_deg))
     quat = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
     frame = spec.worldbody.add_frame(pos=list(map(float, start)), quat=list(map(float, quat)))
     spec.attach(child, prefix=DRONE_PREFIX, frame=frame)

@@ -11,7 +11,7 @@ from ..config import Settings
 from ..control.flight_controller import FlightController, yaw_of
 from ..vehicle.base import VehicleState
 from ..world.scene import Scene
-from .quadrotor import build_sim_model, mixing_matrix
+from .quadrotor import DRONE_PREFIX, build_sim_model, mixing_matrix
 
 
 class MujocoVehicle:
@@ -32,6 +32,7 @@ class MujocoVehicle:
         self._drone_geoms = set(int(g) for g in self.sim.drone_geom_ids)
         self._collided = False
         self.contact_geom: str | None = None
+        self._renderer = None
         hover = mass * 9.81 / 4
         self.data.ctrl[self.sim.actuator_ids] = hover
 
@@ -73,6 +74,19 @@ class MujocoVehicle:
 
     def collided(self) -> bool:
         return self._collided
+
+    def render_fpv(self) -> np.ndarray:
+        """The FPV camera image (H, W, 3) uint8 at the current state; the renderer is made on first use."""
+        if self._renderer is None:
+            from .render import FpvRenderer
+            c = self.settings.camera
+            self._renderer = FpvRenderer(self.model, DRONE_PREFIX + "fpv", c.width, c.height, c.shadows)
+        return self._renderer.render(self.data)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
 
     @property
     def time(self) -> float:

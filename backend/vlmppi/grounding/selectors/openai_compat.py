@@ -1,0 +1,57 @@
+"""Any OpenAI-compatible chat server (OpenAI, vLLM, Ollama, llama.cpp): the overlay as a JPEG data URL,
+structured output for the index where the server supports it, the tolerant parser otherwise."""
+
+from __future__ import annotations
+
+import base64
+import os
+import time
+
+from ...config import OpenAISelectorConfig
+from ..prompt import ANSWER_SCHEMA
+from .base import Candidates, Choice, SelectorError, parse_choice
+
+
+class OpenAISelector:
+    name = "openai"
+    reads_image = True
+
+    def __init__(self, cfg: OpenAISelectorConfig, timeout_s: float):
+        import openai
+        key = cfg.api_key or os.environ.get("OPENAI_API_KEY")
+        if not key:
+            raise SelectorError("config", "the openai selector needs a key: set OPENAI_API_KEY "
+                                          "(or VLMPPI_GROUNDING__OPENAI__API_KEY; any value for a local server)")
+        self.cfg = cfg
+        self._openai = openai
+        # no silent retries: a failure is reported and the scheduler decides
+        self.client = openai.OpenAI(base_url=cfg.base_url, api_key=key, timeout=timeout_s, max_retries=0)
+        self.jpeg_quality = cfg.jpeg_quality
+
+    def select(self, image_jpeg: bytes | None, instruction: str, candidates: Candidates, prompt: str) -> Choice:
+        oa = self._openai
+        content = [{"type": "text", "text": prompt}]
+        if image_jpeg:
+            url = "data:image/jpeg;base64," + base64.b64encode(image_jpeg).decode("ascii")
+            content.append({"type": "image_url", "image_url": {"url": url}})
+        kwargs = {}
+        if self.cfg.structured_output:
+            kwargs["response_format"] = {"type": "json_schema",
+                                         "json_schema": {"name": "mode_choice", "strict": True, "schema": ANSWER_SCHEMA}}
+        t0 = time.monotonic()
+        try:
+            r = self.client.chat.completions.create(model=self.cfg.model, messages=[{"role": "user", "content": content}],
+                                                    **kwargs)
+        except oa.APITimeoutError as e:
+            raise SelectorError("timeout", f"no answer within the timeout ({e})") from None
+        except oa.APIConnectionError as e:
+            raise SelectorError("connection", f"cannot reach {self.cfg.base_url}: {e.__cause__ or e}") from None
+        except oa.APIStatusError as e:
+            raise SelectorError("http", f"HTTP {e.status_code}: {str(e)[:200]}") from None
+        latency = time.monotonic() - t0
+        choices = getattr(r, "choices", None)
+        if not choices or choices[0].message is None:
+            raise SelectorError("unparseable", "the server's answer has no choices")
+        text = choices[0].message.content
+        idx, reason = parse_choice(text, candidates.available)
+        return Choice(index=idx, reason=reason, latency_s=latency, raw=str(text)[:500])
