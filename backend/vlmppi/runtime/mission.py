@@ -76,7 +76,8 @@ class MissionLoop:
         self.track: list[TrackSample] = []
         self.planner_ms: list[float] = []
         self.outcome: str | None = None
-        self.mode_source = "fixed" if self.grounding is None else "selector"
+        # "fixed" (fly --mode), "initial" (the default until the selector's first answer), "selector", "lock"
+        self.mode_source = "fixed" if self.grounding is None else "initial"
         self.locked = False
         # with a selector the drone waits at the start for its first decision (paper: active time excludes it)
         self.flight_state = "flying" if self.grounding is None else "waiting"

@@ -58,7 +58,7 @@ class Selector(Protocol):
 
 _FENCE = re.compile(r"```(?:json)?\s*(\{.*?\})\s*```", re.S)
 _OBJ = re.compile(r"\{.*\}", re.S)
-_DIGIT = re.compile(r"(?<![\d.\-])([0-9])(?![\d.])")
+_DIGIT = re.compile(r"(?<![\d.\-])([0-9])(?!\d|\.\d)")
 
 
 def parse_choice(text: str | None, available: list[int] | None = None) -> tuple[int, str]:
