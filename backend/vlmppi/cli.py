@@ -10,6 +10,7 @@ import json
 import logging
 import os
 import sys
+from pathlib import Path
 
 USAGE_ERROR = 2
 
@@ -98,6 +99,53 @@ def cmd_ground(args) -> int:
     return 0
 
 
+def cmd_serve(args) -> int:
+    import uvicorn
+    from .grounding.selectors import SelectorError
+    from .runtime.service import MissionService
+    from .server.app import create_app, is_loopback
+    from .config import Settings
+    settings = Settings()
+    _settings_with_selector(settings, args)
+    try:
+        service = MissionService(settings, scene=args.scene, start=args.start, goal=args.goal,
+                                 selector=args.selector, time_scale=args.time_scale)
+    except SelectorError as e:
+        raise UsageError(str(e)) from None
+    viser_port = None
+    bridge = None
+    if args.viser_port:
+        from .server.viser_bridge import ViserBridge
+        bridge = ViserBridge(service, host=args.host, port=args.viser_port)
+        viser_port = args.viser_port
+    app = create_app(service, host=args.host, viser_port=viser_port)
+    service.start_thread()
+    if bridge:
+        bridge.start()
+    if not is_loopback(args.host) and not os.environ.get("VLMPPI_TOKEN"):
+        print("vlmppi serve: warning: bound to a non-loopback address without VLMPPI_TOKEN: control is disabled, "
+              "clients can only watch", file=sys.stderr)
+    print(f"vlmppi console: http://{args.host}:{args.port}/  (3D view: "
+          f"{'http://%s:%d/' % (args.host, viser_port) if viser_port else 'off'}; API docs: /docs)", flush=True)
+    try:
+        uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
+    finally:
+        if bridge:
+            bridge.stop()
+        service.stop()
+    return 0
+
+
+def cmd_schema(args) -> int:
+    from .server.models import api_schema_text
+    text = api_schema_text()
+    if args.out:
+        Path(args.out).write_text(text)
+    else:
+        print(text, end="")
+    return 0
+
+
 def cmd_bench(args) -> int:
     from .bench import run_bench
     res = run_bench(iterations=args.iterations, scene_name=args.scene, flight=not args.no_flight)
@@ -162,6 +210,16 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--json", action="store_true", help="last stdout line: one JSON object, or a list for many prompts")
     g.set_defaults(fn=cmd_ground)
 
+    sv = sub.add_parser("serve", help="the operator console: mission loop, API, page and 3D view")
+    _scene_args(sv)
+    sv.add_argument("--selector", choices=["offline", "openai", "gemini"])
+    sv.add_argument("--host", default="127.0.0.1")
+    sv.add_argument("--port", type=int, default=8000)
+    sv.add_argument("--viser-port", type=int, default=8080, help="0 turns the 3D view off")
+    sv.add_argument("--time-scale", type=float, default=1.0, help="sim speed x real time; 0 = as fast as possible")
+    sv.add_argument("--latency", type=float, help="the offline selector's synthetic latency, seconds")
+    sv.set_defaults(fn=cmd_serve)
+
     b = sub.add_parser("bench", help="planner and flight benchmarks")
     b.add_argument("--iterations", type=int, default=200)
     b.add_argument("--scene", default="apartment")
@@ -176,6 +234,10 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--modes", help="comma-separated subset of modes (keys or indices); default all six")
     t.add_argument("--json", action="store_true")
     t.set_defaults(fn=cmd_table)
+    sc = sub.add_parser("schema", help="the JSON schema of the API messages (shared/api.schema.json)")
+    sc.add_argument("--out")
+    sc.set_defaults(fn=cmd_schema)
+
     c = sub.add_parser("config", help="print the effective settings as commented YAML")
     c.add_argument("--machine-paths", action="store_true", help="include cache and scene folders")
     c.set_defaults(fn=cmd_config)

@@ -113,6 +113,12 @@ class GroundingScheduler:
     def clear_hold(self) -> None:
         self.failures_in_row = 0
 
+    def request_query(self) -> None:
+        """Ask again at the next opportunity (the menu of modes changed, or the lock was released)."""
+        with self._lock:
+            if self.instruction is not None:
+                self._instruction_changed = True
+
     # --- loop side ------------------------------------------------------------------------------
 
     def due(self, t: float) -> bool:

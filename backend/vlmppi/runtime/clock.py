@@ -11,6 +11,9 @@ class SimClock:
     def pace(self, sim_t: float) -> None:
         pass
 
+    def reanchor(self) -> None:
+        pass
+
 
 class WallClock:
     """Sleeps so sim time advances at ``time_scale`` x real time (0 = as fast as possible)."""
@@ -19,6 +22,10 @@ class WallClock:
         self.time_scale = time_scale
         self._wall0: float | None = None
         self._sim0 = 0.0
+
+    def reanchor(self) -> None:
+        """Forget the wall/sim pairing (after a pause), so the loop does not sprint to catch up."""
+        self._wall0 = None
 
     def pace(self, sim_t: float) -> None:
         if self.time_scale <= 0:

@@ -82,6 +82,10 @@ class MissionLoop:
         # with a selector the drone waits at the start for its first decision (paper: active time excludes it)
         self.flight_state = "flying" if self.grounding is None else "waiting"
         self.hold_point: np.ndarray | None = None
+        self.hold_kind: str | None = None  # "operator" | "selector"
+        self.hold_reason = ""
+        self.enabled = [True] * len(MODES)  # modes on the selector's menu
+        self.land_z = float(self.scene.bounds()[0][2]) + 0.15
         self.timeline: list[dict] = [{"t": 0.0, "key": MODES[self.mode].key, "source": self.mode_source}]
         self.camera = None
         if self.grounding is not None:
@@ -92,7 +96,7 @@ class MissionLoop:
         return self.planner.modes.index(self.mode)
 
     def reference(self) -> Reference:
-        if self.flight_state in ("waiting", "holding"):
+        if self.flight_state in ("waiting", "holding", "landing", "landed"):
             hover = np.concatenate([self.hold_point, [0.0, 0.0, 0.0], [self._hold_yaw]])
             return Reference(t0=0.0, times=np.array([0.0, 1e9]), states=np.stack([hover, hover]))
         return Reference(t0=self.plan_t, times=self.plan.times, states=self.plan.states[self.row])
@@ -104,15 +108,39 @@ class MissionLoop:
             self.timeline.append({"t": round(t, 3), "key": MODES[index].key, "source": source})
         self.mode, self.mode_source = index, source
 
-    def hold(self, st: VehicleState, why: str) -> None:
-        if self.flight_state != "holding":
+    def hold(self, st: VehicleState, why: str, kind: str = "selector") -> None:
+        if self.flight_state not in ("holding", "landing", "landed"):
             self.hold_point, self._hold_yaw = st.p.copy(), st.yaw
             self.flight_state = "holding"
-            self.hold_reason = why
+        if self.flight_state == "holding":
+            self.hold_kind, self.hold_reason = kind, why
 
     def resume(self) -> None:
         if self.flight_state in ("holding", "waiting"):
             self.flight_state = "flying"
+            self.hold_kind, self.hold_reason = None, ""
+            if self.grounding is not None:
+                self.grounding.clear_hold()
+
+    def land(self, st: VehicleState) -> None:
+        """Descend where we are and stop just above the floor (touching it would count as contact)."""
+        if self.flight_state not in ("landing", "landed"):
+            self.hold_point = np.array([st.p[0], st.p[1], self.land_z])
+            self._hold_yaw = st.yaw
+            self.flight_state = "landing"
+
+    def lock(self, index: int | None, t: float) -> None:
+        """Operator lock of a mode (bypassing the selector), or None to return to automatic selection."""
+        if index is None:
+            self.locked = False
+            if self.grounding is not None:
+                self.mode_source = "selector"
+                self.grounding.request_query()
+        else:
+            self.locked = True
+            self.set_mode(index, "lock", t)
+            if self.flight_state == "waiting":
+                self.resume()
 
     def _ground(self, st: VehicleState) -> None:
         g = self.grounding
@@ -121,9 +149,10 @@ class MissionLoop:
             if d.outcome == "ok":
                 if not self.locked:
                     self.set_mode(d.index, "selector", st.t)
-                self.resume()
+                if self.flight_state == "waiting" or (self.flight_state == "holding" and self.hold_kind == "selector"):
+                    self.resume()
             elif g.holding:
-                self.hold(st, f"{g.failures_in_row} selector failures in a row, last: {d.outcome}")
+                self.hold(st, f"{g.failures_in_row} selector failures in a row, last: {d.outcome}: {d.reason}"[:300])
         if g.due(st.t):
             self._query(st)
 
@@ -141,7 +170,8 @@ class MissionLoop:
             cand = qp.step(x_pred)
         from ..grounding.selectors.base import Candidates
         m = self.scene.mission
-        candidates = Candidates(states=cand.states, feasible=cand.feasible, min_gap=cand.min_gap,
+        candidates = Candidates(states=cand.states, feasible=cand.feasible & np.array(self.enabled),
+                                min_gap=cand.min_gap,
                                 mission_start=m.start, n_lat=m.n_lat, n_long=m.n_long)
         image = None
         if (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):
@@ -176,9 +206,12 @@ class MissionLoop:
 
     def _check_end(self, st: VehicleState) -> None:
         m = self.settings.mission
-        if (np.linalg.norm(st.p - self.scene.mission.goal) < m.goal_radius_m
-                and np.linalg.norm(st.v) < m.goal_speed_mps):
+        slow = np.linalg.norm(st.v) < m.goal_speed_mps
+        if self.flight_state == "flying" and np.linalg.norm(st.p - self.scene.mission.goal) < m.goal_radius_m and slow:
             self.outcome = "goal"
+        elif self.flight_state == "landing" and abs(st.p[2] - self.land_z) < 0.08 and slow:
+            self.flight_state = "landed"
+            self.outcome = "landed"
         elif st.t >= m.timeout_s:
             self.outcome = "timeout"
 

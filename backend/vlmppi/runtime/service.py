@@ -1,0 +1,355 @@
+"""The mission as a long-running service under WallClock: what `vlmppi serve` runs behind the API.
+
+One thread owns everything that steps or renders (MuJoCo, torch, the GL context): the loop thread.
+Other threads (HTTP handlers, the viser bridge) only read the latest telemetry snapshot and FPV frame,
+and send commands, which the loop thread runs between slices. A command returns once it has run.
+"""
+
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+import time
+from concurrent.futures import Future
+
+import numpy as np
+
+from ..config import Settings
+from ..grounding.camera import PinholeCamera
+from ..grounding.overlay import encode_jpeg, fpv_overlay
+from ..grounding.scheduler import GroundingScheduler, check_instruction
+from ..grounding.selectors import make_selector
+from ..modes import MODES, resolve_mode
+from ..planning.ensemble import MppiEnsemble, heading_to_goal
+from ..sim.vehicle import MujocoVehicle
+from ..world.scene import Scene, load_scene
+from .clock import WallClock
+from .flight import world_for
+from .mission import MissionLoop
+
+log = logging.getLogger(__name__)
+
+
+class CommandError(ValueError):
+    """A command refused with a message for the operator (the API answers 4xx)."""
+
+    def __init__(self, message: str, status: int = 409):
+        super().__init__(message)
+        self.status = status
+
+
+class MissionService:
+    def __init__(self, settings: Settings, scene: str = "apartment", start: str | None = None,
+                 goal: str | None = None, selector: str | None = None, time_scale: float = 1.0,
+                 fpv_hz: float = 10.0):
+        self.settings = settings
+        self.selector = make_selector(settings, selector)  # a missing key fails here, at start-up
+        self.time_scale = float(time_scale)
+        self.fpv_period = 1.0 / fpv_hz
+        self.camera = PinholeCamera.from_config(settings.camera)
+        self._cmds: queue.Queue = queue.Queue()
+        self._snapshot: dict | None = None
+        self._seq = 0
+        self._frame_id = 0
+        self._frame: bytes | None = None
+        self._frame_cond = threading.Condition()
+        self._last_render = 0.0
+        self._watchers = 0
+        self._last_fpv_request = 0.0
+        self._stop = threading.Event()
+        self.active = False  # the loop is stepping (a mission was started and has not ended)
+        self._instruction: str | None = None
+        self._build(load_scene(scene, settings.world.scenes_dir, start=start, goal=goal))
+        self.thread = threading.Thread(target=self._run, name="mission-loop", daemon=True)
+
+    # --- construction (loop thread, or before it starts) --------------------------------------------
+
+    def _build(self, scene: Scene) -> None:
+        s = self.settings
+        esdf = world_for(scene, s)
+        old = getattr(self, "loop", None)
+        if old is not None:
+            old.vehicle.close()
+            old.grounding.close()
+        r = s.vehicle.radius_m
+        vehicle = MujocoVehicle(scene, s, yaw=heading_to_goal(scene.mission))
+        grounding = GroundingScheduler(s.grounding, self.selector, self.camera, sim_time=self.time_scale <= 0,
+                                       line_width=s.camera.line_width_px)
+        self.loop = MissionLoop(settings=s, scene=scene, esdf=esdf, vehicle=vehicle,
+                                planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r),
+                                clock=WallClock(self.time_scale), grounding=grounding,
+                                query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919))
+        if self._instruction:
+            grounding.set_instruction(self._instruction)
+        self.scene = scene
+        self.active = False
+        self.loop.plan = self.loop.planner.step(vehicle.state().x)  # candidates to show before the start
+        self._publish()
+
+    # --- the loop thread -----------------------------------------------------------------------------
+
+    def start_thread(self) -> None:
+        self.thread.start()
+
+    def stop(self) -> None:
+        self._stop.set()
+        self.thread.join(timeout=5)
+        self.loop.vehicle.close()
+        self.loop.grounding.close()
+
+    def _run(self) -> None:
+        pid_every = self.loop.pid_every
+        while not self._stop.is_set():
+            self._drain_commands()
+            loop = self.loop
+            if self.active and loop.outcome is None:
+                try:
+                    loop.tick()
+                except Exception:  # a bug must not kill the console: report it and stop stepping
+                    log.exception("mission loop failed")
+                    self.active = False
+                if loop.step_count % pid_every == 0:
+                    self._publish()
+                if loop.outcome is not None:
+                    self.active = False
+                    self._publish()
+            else:
+                loop.clock.reanchor()  # pacing starts afresh when stepping resumes
+                time.sleep(0.02)
+                self._publish()
+            self._maybe_render()
+            if self.time_scale <= 0 and self.active:
+                time.sleep(0)  # let the HTTP threads have the GIL
+
+    def _drain_commands(self) -> None:
+        while True:
+            try:
+                fn, fut = self._cmds.get_nowait()
+            except queue.Empty:
+                return
+            try:
+                fut.set_result(fn())
+            except Exception as e:
+                fut.set_exception(e)
+            self._publish()
+
+    def call(self, fn, timeout: float = 10.0):
+        """Run fn on the loop thread and return its result (or raise its exception)."""
+        if not self.thread.is_alive():
+            return fn()
+        fut: Future = Future()
+        self._cmds.put((fn, fut))
+        return fut.result(timeout=timeout)
+
+    # --- FPV ----------------------------------------------------------------------------------------
+
+    def fpv_wanted(self) -> bool:
+        return self._watchers > 0 or time.monotonic() - self._last_fpv_request < 2.0
+
+    def _maybe_render(self, force: bool = False) -> None:
+        now = time.monotonic()
+        if not force and (not self.fpv_wanted() or now - self._last_render < self.fpv_period):
+            return
+        self._last_render = now
+        loop = self.loop
+        st = loop.vehicle.state()
+        image = loop.vehicle.render_fpv()
+        plan = loop.plan
+        cands, feas = {}, {}
+        if plan is not None:
+            for row, k in enumerate(plan.modes):
+                cands[k] = plan.states[row, :, 0:3]
+                feas[k] = bool(plan.feasible[row]) and loop.enabled[k]
+        overlay = fpv_overlay(image, cands, feas, st.R, st.p, self.camera, self.settings.camera.line_width_px,
+                              highlight=loop.mode)
+        jpeg = encode_jpeg(overlay, 80)
+        with self._frame_cond:
+            self._frame = jpeg
+            self._frame_id += 1
+            self._frame_cond.notify_all()
+
+    def latest_frame(self) -> tuple[int, bytes | None]:
+        self._last_fpv_request = time.monotonic()
+        return self._frame_id, self._frame
+
+    def wait_frame(self, after: int, timeout: float = 1.0) -> tuple[int, bytes | None]:
+        with self._frame_cond:
+            self._frame_cond.wait_for(lambda: self._frame_id > after, timeout=timeout)
+            return self._frame_id, self._frame
+
+    def watch(self, delta: int) -> None:
+        with self._frame_cond:
+            self._watchers = max(0, self._watchers + delta)
+
+    # --- telemetry ----------------------------------------------------------------------------------
+
+    def _publish(self) -> None:
+        loop = self.loop
+        st = loop.vehicle.state()
+        g = loop.grounding
+        plan = loop.plan
+        candidates = []
+        if plan is not None:
+            for row, k in enumerate(plan.modes):
+                pts = plan.states[row, ::2, 0:3]
+                candidates.append({"index": k, "key": MODES[k].key, "colour": MODES[k].colour,
+                                   "feasible": bool(plan.feasible[row]), "enabled": loop.enabled[k],
+                                   "points": np.round(pts, 3).tolist()})
+        last = g.decisions[-1].as_dict() if g.decisions else None
+        if g.holding:
+            status = "holding"
+        elif g.pending:
+            status = "querying"
+        elif last is None:
+            status = "idle"
+        else:
+            status = "ok" if last["outcome"] == "ok" else "failing"
+        clearance = float(loop.esdf.query_np(st.p[None])[0]) - self.settings.vehicle.radius_m
+        flight_state = loop.flight_state if loop.outcome in (None, "landed") else loop.outcome
+        if not self.active and loop.outcome is None:
+            flight_state = "idle"
+        self._seq += 1
+        self._snapshot = {
+            "seq": self._seq, "t": round(st.t, 3), "scene": self.scene.name, "flight_state": flight_state,
+            "hold_reason": loop.hold_reason, "mode": MODES[loop.mode].key, "mode_index": loop.mode,
+            "mode_source": loop.mode_source, "position": np.round(st.p, 4).tolist(),
+            "velocity": np.round(st.v, 4).tolist(), "yaw": round(st.yaw, 4),
+            "speed_mps": round(float(np.linalg.norm(st.v)), 4), "altitude_m": round(float(st.p[2]), 4),
+            "clearance_m": round(clearance, 4), "instruction": g.instruction,
+            "selector": {"name": self.selector.name, "reads_image": self.selector.reads_image, "status": status,
+                         "latency_estimate_s": round(g.latency_estimate_s, 3), "failures_in_row": g.failures_in_row,
+                         "last_decision": _decision_out(last)},
+            "candidates": candidates, "start": self.scene.mission.start.tolist(),
+            "goal": self.scene.mission.goal.tolist(), "fpv_frame": self._frame_id,
+            "planner_ms": round(loop.planner_ms[-1], 3) if loop.planner_ms else 0.0,
+        }
+
+    def snapshot(self) -> dict:
+        return self._snapshot
+
+    def decisions(self) -> list[dict]:
+        return [_decision_out(d.as_dict()) for d in list(self.loop.grounding.decisions)]
+
+    def trail(self) -> np.ndarray:
+        tr = self.loop.track
+        return np.array([s.p for s in tr[-2000:]]) if tr else np.zeros((0, 3))
+
+    # --- commands (API threads) ---------------------------------------------------------------------
+
+    def start_mission(self, scene: str | None = None, start=None, goal=None) -> str:
+        new = None
+        if scene is not None or start is not None or goal is not None:
+            # validated here, before anything changes: an unknown scene or a start in an obstacle is a 4xx
+            m = self.scene.mission
+            if scene is None:  # the current scene with a new start or goal: keep the other one
+                start = m.start if start is None else start
+                goal = m.goal if goal is None else goal
+            st = None if start is None else ",".join(map(str, start))
+            gl = None if goal is None else ",".join(map(str, goal))
+            new = load_scene(scene or self.scene.name, self.settings.world.scenes_dir, start=st, goal=gl)
+            world_for(new, self.settings)
+
+        def fn():
+            if self.active:
+                raise CommandError("a mission is already flying: hold, land or reset it first")
+            if new is not None:
+                self._build(new)
+            elif self.loop.outcome is not None:
+                self._build(self.scene)  # the last mission ended: fly it again from the start
+            self.active = True
+            if self.loop.grounding.instruction is None:
+                self.loop.resume()  # no instruction yet: fly the default mode until one comes
+            return self.loop.flight_state
+        return self.call(fn)
+
+    def hold(self) -> str:
+        def fn():
+            self._require_flying()
+            self.loop.hold(self.loop.vehicle.state(), "operator hold", kind="operator")
+            return self.loop.flight_state
+        return self.call(fn)
+
+    def resume(self) -> str:
+        def fn():
+            self._require_flying()
+            if self.loop.flight_state != "holding":
+                raise CommandError(f"nothing to resume: the drone is {self.loop.flight_state}")
+            self.loop.resume()
+            return self.loop.flight_state
+        return self.call(fn)
+
+    def land(self) -> str:
+        def fn():
+            self._require_flying()
+            self.loop.land(self.loop.vehicle.state())
+            return self.loop.flight_state
+        return self.call(fn)
+
+    def reset(self) -> str:
+        def fn():
+            self._build(self.scene)
+            return "idle"
+        return self.call(fn)
+
+    def command(self, text: str) -> str:
+        text = check_instruction(text, self.settings.grounding.instruction_max_chars)  # InstructionError -> 422
+
+        def fn():
+            self._instruction = text
+            self.loop.grounding.set_instruction(text)
+            if self.loop.locked:
+                return "instruction stored; a mode is locked, so the selector's choice waits for Auto"
+            return "instruction sent to the selector"
+        return self.call(fn)
+
+    def lock_mode(self, mode) -> str | None:
+        index = None if mode is None else resolve_mode(mode).index  # ValueError -> 422
+
+        def fn():
+            self.loop.lock(index, self.loop.vehicle.state().t)
+            return None if index is None else MODES[index].key
+        return self.call(fn)
+
+    def patch_mode(self, key: str, enabled: bool | None, params: dict | None) -> dict:
+        mode = resolve_mode(key)
+        current = getattr(self.settings.modes, mode.key)
+        new = None
+        if params:
+            unknown = sorted(set(params) - set(type(current).model_fields))
+            if unknown:
+                raise CommandError(f"unknown parameter(s) for {mode.key}: {', '.join(unknown)}; "
+                                   f"known: {', '.join(type(current).model_fields)}", 422)
+            new = type(current).model_validate({**current.model_dump(), **params})  # ranges -> ValidationError
+
+        def fn():
+            loop = self.loop
+            if enabled is not None:
+                if not enabled and sum(loop.enabled) == 1 and loop.enabled[mode.index]:
+                    raise CommandError("at least one mode must stay enabled")
+                loop.enabled[mode.index] = bool(enabled)
+                loop.grounding.request_query()
+            if new is not None:
+                setattr(self.settings.modes, mode.key, new)
+                loop.planner.refresh_mode_params()
+                loop.query_planner.refresh_mode_params()
+            return self.mode_info(mode.index)
+        return self.call(fn)
+
+    def mode_info(self, index: int) -> dict:
+        m = MODES[index]
+        params = getattr(self.settings.modes, m.key).model_dump()
+        return {"index": m.index, "key": m.key, "name": m.name, "colour": m.colour, "description": m.description,
+                "enabled": self.loop.enabled[index], "params": {k: list(v) if isinstance(v, tuple) else v
+                                                                for k, v in params.items()}}
+
+    def _require_flying(self) -> None:
+        if not self.active:
+            raise CommandError(f"no mission is flying (state: {self.snapshot()['flight_state']}); start one first")
+
+
+def _decision_out(d: dict | None) -> dict | None:
+    if d is None:
+        return None
+    return {k: d.get(k) for k in ("t_query", "t_applied", "instruction", "selector", "outcome", "index", "key",
+                                  "reason", "latency_s")}

@@ -1,0 +1,175 @@
+// vlmppi operator console: telemetry over WebSocket, FPV as MJPEG, control over REST.
+"use strict";
+const $ = (id) => document.getElementById(id);
+let modes = [];
+let last = null;
+let token = localStorage.getItem("vlmppi-token") || "";
+const history = JSON.parse(localStorage.getItem("vlmppi-history") || "[]");
+
+function say(text, ok = false) {
+  const m = $("message");
+  m.textContent = text;
+  m.className = "message" + (ok ? " ok" : "");
+}
+
+async function control(method, path, body) {
+  const opts = { method, headers: { "Content-Type": "application/json" } };
+  if (token) opts.headers["Authorization"] = "Bearer " + token;
+  if (body !== undefined) opts.body = JSON.stringify(body);
+  let r;
+  try { r = await fetch(path, opts); } catch (e) { say("server unreachable: " + e); return null; }
+  if (r.status === 401 || r.status === 403) {
+    const data = await r.json().catch(() => ({}));
+    if (r.status === 401) {
+      const t = window.prompt("This console needs an operator token for control:");
+      if (t) { token = t; localStorage.setItem("vlmppi-token", t); return control(method, path, body); }
+    }
+    say(data.detail || "control refused");
+    return null;
+  }
+  const data = await r.json().catch(() => ({}));
+  if (!r.ok) { say(data.detail || ("error " + r.status)); return null; }
+  say(data.message || "ok", true);
+  return data;
+}
+
+function renderModes() {
+  const box = $("modes");
+  box.innerHTML = "";
+  for (const m of modes) {
+    const cell = document.createElement("div");
+    cell.className = "mode-cell";
+    const b = document.createElement("button");
+    b.className = "mode-btn";
+    b.dataset.mode = m.key;
+    b.style.borderLeftColor = m.colour;
+    b.title = m.description;
+    b.innerHTML = `<span>${m.index} · ${m.name}</span>`;
+    b.onclick = () => control("POST", "/api/mode", { mode: m.key });
+    const lab = document.createElement("label");
+    const cb = document.createElement("input");
+    cb.type = "checkbox"; cb.checked = m.enabled; cb.dataset.enable = m.key;
+    cb.onchange = async () => {
+      const r = await control("PATCH", "/api/modes/" + m.key, { enabled: cb.checked });
+      if (!r) cb.checked = !cb.checked; else m.enabled = r.enabled;
+    };
+    lab.append(cb, document.createTextNode("on the menu"));
+    cell.append(b, lab);
+    box.append(cell);
+  }
+}
+
+function fmt(x, unit, d = 2) { return (x === null || x === undefined) ? "—" : Number(x).toFixed(d) + " " + unit; }
+
+function update(s) {
+  last = s;
+  $("scene-name").textContent = s.scene;
+  const fs = $("flight-state");
+  fs.textContent = s.flight_state + (s.hold_reason ? " · " + s.hold_reason : "");
+  fs.dataset.state = s.flight_state;
+  $("t-mission").textContent = "t = " + s.t.toFixed(1) + " s";
+  const mode = modes.find((m) => m.key === s.mode);
+  const badge = $("mode");
+  badge.textContent = mode ? mode.name : s.mode;
+  badge.dataset.mode = s.mode;
+  badge.style.borderLeftColor = mode ? mode.colour : "#555";
+  $("mode-source").textContent = "(" + s.mode_source + ")";
+  $("hud-alt").textContent = fmt(s.altitude_m, "m");
+  $("hud-speed").textContent = fmt(s.speed_mps, "m/s");
+  $("hud-clearance").textContent = fmt(s.clearance_m, "m");
+  const sel = s.selector;
+  const lat = sel.last_decision && sel.last_decision.latency_s != null ? sel.last_decision.latency_s.toFixed(2) + " s" : "—";
+  $("hud-selector").textContent = `${sel.name} · ${sel.status} · ${lat}`;
+  $("hud-reason").textContent = sel.last_decision ? sel.last_decision.reason : "—";
+  $("instruction-current").textContent = s.instruction ? "current instruction: “" + s.instruction + "”"
+    : "no instruction yet: the drone flies the default mode";
+  for (const b of document.querySelectorAll(".mode-btn")) {
+    b.classList.toggle("active", b.dataset.mode === s.mode);
+    b.classList.toggle("locked", b.dataset.mode === s.mode && s.mode_source === "lock");
+    const c = s.candidates.find((c) => c.key === b.dataset.mode);
+    b.classList.toggle("disabled-mode", !!c && !c.enabled);
+  }
+  $("auto").classList.toggle("active", s.mode_source !== "lock");
+  const flying = !["idle", "goal", "collision", "timeout", "landed"].includes(s.flight_state);
+  $("start").disabled = flying;
+  $("resume").disabled = s.flight_state !== "holding";
+  $("land").disabled = !flying;
+  $("hold").disabled = !flying;
+}
+
+function connect() {
+  const proto = location.protocol === "https:" ? "wss" : "ws";
+  const ws = new WebSocket(`${proto}://${location.host}/ws/telemetry`);
+  const conn = $("connection");
+  ws.onopen = () => { conn.dataset.connected = "true"; conn.querySelector("b").textContent = "connected"; };
+  ws.onmessage = (e) => update(JSON.parse(e.data));
+  ws.onclose = () => {
+    conn.dataset.connected = "false";
+    conn.querySelector("b").textContent = "server gone — reconnecting…";
+    setTimeout(connect, 1000);
+  };
+}
+
+async function refreshDecisions() {
+  try {
+    const r = await fetch("/api/decisions");
+    if (!r.ok) return;
+    const rows = (await r.json()).slice(-40).reverse();
+    const body = $("decisions").querySelector("tbody");
+    body.innerHTML = "";
+    for (const d of rows) {
+      const tr = document.createElement("tr");
+      const ok = d.outcome === "ok";
+      const cells = [d.t_query.toFixed(1), d.instruction, d.key || "—",
+        d.latency_s != null ? d.latency_s.toFixed(2) + " s" : "…", d.outcome, d.reason];
+      cells.forEach((c, i) => {
+        const td = document.createElement("td");
+        td.textContent = c;
+        if (i === 4) td.className = ok ? "outcome-ok" : (d.outcome === "pending" ? "" : "outcome-bad");
+        tr.append(td);
+      });
+      body.append(tr);
+    }
+  } catch (e) { /* the connection indicator says it */ }
+}
+
+function renderHistory() {
+  const ul = $("history");
+  ul.innerHTML = "";
+  for (const h of history.slice(0, 8)) {
+    const li = document.createElement("li");
+    li.textContent = h;
+    li.onclick = () => { $("instruction").value = h; $("instruction").focus(); };
+    ul.append(li);
+  }
+}
+
+async function init() {
+  const cfg = await (await fetch("/api/console-config")).json();
+  if (cfg.viser_url) $("view3d").src = cfg.viser_url; else { $("view3d").hidden = true; $("view3d-off").hidden = false; }
+  modes = await (await fetch("/api/modes")).json();
+  renderModes();
+  renderHistory();
+  $("instruction-form").onsubmit = async (e) => {
+    e.preventDefault();
+    const text = $("instruction").value;
+    const r = await control("POST", "/api/command", { text });
+    if (r) {
+      history.splice(history.indexOf(text) >= 0 ? history.indexOf(text) : history.length, 1);
+      history.unshift(text);
+      localStorage.setItem("vlmppi-history", JSON.stringify(history.slice(0, 20)));
+      renderHistory();
+      $("instruction").value = "";
+    }
+  };
+  $("hold").onclick = () => control("POST", "/api/mission/hold");
+  $("resume").onclick = () => control("POST", "/api/mission/resume");
+  $("start").onclick = () => control("POST", "/api/mission/start", {});
+  $("reset").onclick = () => control("POST", "/api/mission/reset");
+  $("land").onclick = () => control("POST", "/api/mission/land");
+  $("auto").onclick = () => control("POST", "/api/mode", { mode: null });
+  $("fpv").onerror = () => setTimeout(() => { $("fpv").src = "/stream/fpv?" + Date.now(); }, 1000);
+  connect();
+  setInterval(refreshDecisions, 1500);
+}
+init();
