@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 UV     := $(PYTHON) -m uv
 SCENE  ?= apartment
 
-.PHONY: setup test demo bench table clean
+.PHONY: setup test demo bench table accuracy clean
 
 setup: $(VENV)/.installed
 
@@ -19,10 +19,14 @@ test: setup
 	$(BIN)/python -m pytest
 
 demo: setup
-	$(BIN)/vlmppi table --scene $(SCENE) --trials 1
+	$(BIN)/vlmppi serve --scene $(SCENE) --selector offline
 
 bench: setup
 	$(BIN)/vlmppi bench
+	$(BIN)/python benchmarks/console_bench.py
+
+accuracy: setup
+	$(BIN)/python benchmarks/offline_selector_accuracy.py
 
 table: setup
 	$(BIN)/vlmppi table --scene apartment --trials 5

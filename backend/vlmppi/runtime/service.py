@@ -42,7 +42,7 @@ class CommandError(ValueError):
 class MissionService:
     def __init__(self, settings: Settings, scene: str = "apartment", start: str | None = None,
                  goal: str | None = None, selector: str | None = None, time_scale: float = 1.0,
-                 fpv_hz: float = 10.0):
+                 fpv_hz: float = 12.0):
         self.settings = settings
         self.selector = make_selector(settings, selector)  # a missing key fails here, at start-up
         self.time_scale = float(time_scale)
@@ -149,9 +149,10 @@ class MissionService:
 
     def _maybe_render(self, force: bool = False) -> None:
         now = time.monotonic()
-        if not force and (not self.fpv_wanted() or now - self._last_render < self.fpv_period):
+        if not force and (not self.fpv_wanted() or now < self._last_render + self.fpv_period):
             return
-        self._last_render = now
+        # keep a steady schedule (not "period after the last one"), without bursts after a pause
+        self._last_render = max(self._last_render + self.fpv_period, now - self.fpv_period)
         loop = self.loop
         st = loop.vehicle.state()
         image = loop.vehicle.render_fpv()

@@ -39,7 +39,7 @@ def is_loopback(host: str) -> bool:
 
 
 def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int | None = None,
-               token: str | None = None, telemetry_hz: float = 20.0) -> FastAPI:
+               token: str | None = None, telemetry_hz: float = 25.0) -> FastAPI:
     token = token if token is not None else os.environ.get("VLMPPI_TOKEN") or None
     need_token = not is_loopback(host)
     app = FastAPI(title="vlmppi operator console", version=__version__,
@@ -159,13 +159,16 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
         await ws.accept()
         period = 1.0 / telemetry_hz
         last = -1
+        loop = asyncio.get_running_loop()
+        next_t = loop.time()
         try:
             while True:
                 snap = service.snapshot()
                 if snap["seq"] != last:
                     last = snap["seq"]
                     await ws.send_json(snap)
-                await asyncio.sleep(period)
+                next_t = max(next_t + period, loop.time() - period)  # a steady rate, no catch-up bursts
+                await asyncio.sleep(max(0.0, next_t - loop.time()))
         except (WebSocketDisconnect, RuntimeError, ConnectionError):
             return  # a viewer that leaves costs nothing
 
