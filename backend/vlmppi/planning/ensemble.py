@@ -171,7 +171,7 @@ class MppiEnsemble:
             return costs.guide_cost_aggressive(rk, mc.beta, mc.w_soft, mc.eps_loose_m)
         raise KeyError(key)
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def step(self, state: np.ndarray, now_s: float | None = None) -> PlanResult:
         """One MPPI iteration for every mode from ``state`` = [p, v, yaw] at time ``now_s``."""
         import time as _time
