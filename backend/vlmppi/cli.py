@@ -146,6 +146,25 @@ def cmd_schema(args) -> int:
     return 0
 
 
+def cmd_eval(args) -> int:
+    from .eval.suite import run_eval
+    settings, scene = _load(args)
+    _settings_with_selector(settings, args)
+    if args.trials < 1:
+        raise UsageError("--trials must be at least 1")
+    from .modes import resolve_mode
+    try:
+        modes = [resolve_mode(m).key for m in args.modes.split(",")] if args.modes else None
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    res = run_eval(settings, scene, args.suite, args.trials, args.workers, Path(args.out), progress=not args.json,
+                   modes=modes)
+    summary = {"out": str(Path(args.out).resolve()), "wall_s": res["wall_s"],
+               **{s: {k: v for k, v in d.items() if k != "rows"} for s, d in res["suites"].items()}}
+    print(json.dumps(summary) if args.json else f"wrote {Path(args.out) / 'report.md'} ({json.dumps(summary)})")
+    return 0
+
+
 def cmd_bench(args) -> int:
     from .bench import run_bench
     res = run_bench(iterations=args.iterations, scene_name=args.scene, flight=not args.no_flight)
@@ -234,6 +253,17 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--modes", help="comma-separated subset of modes (keys or indices); default all six")
     t.add_argument("--json", action="store_true")
     t.set_defaults(fn=cmd_table)
+    e = sub.add_parser("eval", help="the paper's tables and figures, headless, into --out")
+    _scene_args(e)
+    e.add_argument("--suite", choices=["modes", "language", "all"], default="all")
+    e.add_argument("--trials", type=int, default=5)
+    e.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    e.add_argument("--out", default="results")
+    e.add_argument("--modes", help="comma-separated subset of modes; default all six")
+    e.add_argument("--selector", choices=["offline", "openai", "gemini"])
+    e.add_argument("--json", action="store_true")
+    e.set_defaults(fn=cmd_eval)
+
     sc = sub.add_parser("schema", help="the JSON schema of the API messages (shared/api.schema.json)")
     sc.add_argument("--out")
     sc.set_defaults(fn=cmd_schema)

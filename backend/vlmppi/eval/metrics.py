@@ -56,3 +56,13 @@ def intra_mode_rmse(paths: list[np.ndarray], n: int = 100) -> float:
     R = np.stack([resample_by_arc_length(p, n) for p in paths])  # (T, n, 3)
     mean = R.mean(axis=0)
     return float(np.sqrt(((R - mean) ** 2).sum(-1).mean()))
+
+
+def active_time(t: np.ndarray, v: np.ndarray, moving_mps: float = 0.1) -> float:
+    """Flight time without the idle start and end (paper Table II): first to last sample faster than
+    ``moving_mps``."""
+    speed = np.linalg.norm(v, axis=1)
+    moving = np.nonzero(speed > moving_mps)[0]
+    if len(moving) == 0:
+        return 0.0
+    return float(t[moving[-1]] - t[moving[0]])

@@ -1,0 +1,93 @@
+"""Trials for the evaluation suites: flights spread over worker processes, fixed seeds, raw tracks kept.
+
+A trial is (suite, mode, trial number): the seed is the trial number, the instruction of a language
+trial is fixed by (mode, trial number), so the same command gives the same numbers.
+"""
+
+from __future__ import annotations
+
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import Settings
+from ..modes import MODES
+from ..world.scene import Scene
+
+# natural instructions per mode in the spirit of the paper's Table II; trial i uses the i-th (cycling)
+LANGUAGE_INSTRUCTIONS: dict[str, list[str]] = {
+    "shortest": ["fly to the goal efficiently", "take the most direct path", "go straight to the goal",
+                 "fly there the efficient way", "head directly for the target"],
+    "safe_center": ["fly safely and stay away from obstacles", "keep a safe distance from everything",
+                    "stay in the middle of the room", "fly carefully with lots of clearance", "play it safe"],
+    "left_hug": ["fly along the left side", "hug the left wall", "keep to the left", "stay on the left side",
+                 "follow the left wall"],
+    "right_hug": ["fly along the right side", "hug the right wall", "keep to the right", "stay on the right side",
+                  "follow the right wall"],
+    "high_fly": ["fly higher to avoid obstacles", "go over the boxes", "climb and fly high", "fly above the furniture",
+                 "stay high near the ceiling"],
+    "aggressive": ["go as fast as you can", "hurry up", "fly fast to the goal", "full speed", "get there quickly"],
+}
+
+
+@dataclass
+class Trial:
+    suite: str  # "modes" | "language"
+    mode: str  # the mode flown (modes) or intended (language)
+    trial: int
+    instruction: str | None
+    summary: dict
+    track: np.ndarray  # (M, 8): t, x, y, z, vx, vy, vz, yaw
+    track_modes: list[str]  # the mode flown at each track sample
+    decisions: list[dict]
+
+
+def _run(job) -> Trial:
+    suite, settings_json, scene, mode, trial, instruction, threads = job
+    if threads:
+        import torch
+        torch.set_num_threads(threads)
+    from ..runtime.flight import fly_language, fly_mode, track_arrays
+    settings = Settings.model_validate_json(settings_json)
+    index = [m.key for m in MODES].index(mode)
+    if suite == "modes":
+        f = fly_mode(settings, scene, index, seed=trial)
+    else:
+        f = fly_language(settings, scene, [(0.0, instruction)], seed=trial)
+    t, p, v, yaw = track_arrays(f.result)
+    track = np.column_stack([t, p, v, yaw])
+    return Trial(suite=suite, mode=mode, trial=trial, instruction=instruction, summary=f.summary, track=track,
+                 track_modes=[MODES[s.mode].key for s in f.result.track], decisions=f.result.decisions)
+
+
+def run_trials(settings: Settings, scene: Scene, suite: str, trials: int, workers: int = 1,
+               progress: bool = True, modes: list[str] | None = None) -> list[Trial]:
+    from ..runtime.flight import world_for
+    world_for(scene, settings)  # build and cache the ESDF once, before the workers start
+    modes = modes or [m.key for m in MODES]
+    jobs = []
+    for mode in modes:
+        for i in range(trials):
+            instr = LANGUAGE_INSTRUCTIONS[mode][i % len(LANGUAGE_INSTRUCTIONS[mode])] if suite == "language" else None
+            jobs.append((suite, settings.model_dump_json(), scene, mode, i, instr, 1 if workers > 1 else 0))
+    out: list[Trial] = []
+
+    def tick(done):
+        if progress:
+            bar = "#" * int(30 * done / len(jobs))
+            end = "\n" if done == len(jobs) else ""
+            print(f"\r{suite:9s} [{bar:<30s}] {done}/{len(jobs)} flights", end=end, file=sys.stderr, flush=True)
+
+    tick(0)
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            for r in ex.map(_run, jobs):
+                out.append(r)
+                tick(len(out))
+    else:
+        for j in jobs:
+            out.append(_run(j))
+            tick(len(out))
+    return out
