@@ -187,6 +187,8 @@ class MissionLoop:
             self.hold_point, self._hold_yaw = st.p.copy(), st.yaw
         while self.instructions and self.instructions[0][0] <= st.t:
             self.grounding.set_instruction(self.instructions.pop(0)[1])
+        if self.flight_state == "waiting" and self.grounding.instruction is None:
+            self.resume()  # nothing to wait for: fly the default mode until an instruction comes
         if self.step_count % self.plan_every == 0:
             self.plan = self.planner.step(st.x, now_s=st.t)
             self.plan_t = st.t

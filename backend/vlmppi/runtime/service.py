@@ -258,10 +258,8 @@ class MissionService:
                 self._build(new)
             elif self.loop.outcome is not None:
                 self._build(self.scene)  # the last mission ended: fly it again from the start
-            self.active = True
-            if self.loop.grounding.instruction is None:
-                self.loop.resume()  # no instruction yet: fly the default mode until one comes
-            return self.loop.flight_state
+            self.active = True  # with no instruction yet the loop flies the default mode at once
+            return "waiting" if self.loop.grounding.instruction else "flying"
         return self.call(fn)
 
     def hold(self) -> str:
