@@ -51,6 +51,9 @@ def test_lookup_is_exact_at_nodes_and_linear_between(tmp_path, settings):
     assert esdf.query_np(node[None])[0] == pytest.approx(esdf.grid[i, j, k], abs=1e-6)
     mid = node + np.array([0.05, 0, 0])
     assert esdf.query_np(mid[None])[0] == pytest.approx(0.5 * (esdf.grid[i, j, k] + esdf.grid[i + 1, j, k]), abs=1e-6)
+    # the one-point numpy path agrees with the batched torch path
+    for q in (mid, node + np.array([0.033, 0.071, 0.012]), np.array([-5.0, 0.0, 0.0])):
+        assert esdf.distance_at(q) == pytest.approx(float(esdf.query_np(q[None])[0]), abs=1e-5)
     # batched shapes come back as given
     pts = torch.zeros(2, 3, 4, 3)
     assert esdf.query(pts).shape == (2, 3, 4)

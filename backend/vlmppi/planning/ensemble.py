@@ -21,6 +21,9 @@ from ..world.esdf import Esdf
 from ..world.scene import Mission
 from . import costs
 from .dynamics import rollout
+from .memory import tune_allocator
+
+tune_allocator()
 
 
 @dataclass
@@ -182,18 +185,19 @@ class MppiEnsemble:
             self._last_time = now_s
         dev = self.device
         x0 = torch.as_tensor(np.asarray(state, dtype=np.float32), device=dev)
-        self._d0 = self.esdf.query_planar(x0[0:3])
+        self._d0 = torch.tensor(self.esdf.distance_at(state[0:3]), dtype=torch.float32, device=dev)
         eps = torch.randn(4, self.K, self.N, self.H, generator=self.gen, device=dev) * self.sigma
         eps[:, :, 0] = 0.0  # sample 0 of each mode is its current mean
         # eq. 11: samples ~ N(U + gamma^t mu_bias, Sigma); U is what MPPI learns on top of the bias
         mean = (self.U + self.bias)[:, :, None]
-        u = torch.clamp(mean + eps, self.u_lo, self.u_hi)
+        # minimum/maximum, not clamp: clamp with tensor bounds is 5x slower on CPU here (82 us vs 15 us)
+        u = torch.minimum(torch.maximum(eps.add_(mean), self.u_lo), self.u_hi)
         S = self._score(x0, u)  # (K, N)
         w = torch.exp((S.min(dim=1, keepdim=True).values - S) * (1.0 / self.cfg.temperature))
         w = w / w.sum(dim=1, keepdim=True)
         # eq. 3 on the effective perturbations (after clamping)
         self.U = self.U + self.cfg.step_size * (w[:, :, None] * (u - mean)).sum(2)
-        u_opt = torch.clamp((self.U + self.bias)[:, :, None], self.u_lo, self.u_hi)
+        u_opt = torch.minimum(torch.maximum((self.U + self.bias)[:, :, None], self.u_lo), self.u_hi)
         p, v, yaw = rollout(x0, u_opt, self.dt)  # (3, K, 1, H)
         d_opt = self.esdf.query_planar(p)[:, 0]
         min_gap = (d_opt - self.radius).min(dim=-1).values

@@ -99,6 +99,17 @@ class Esdf:
         v = torch.lerp(v[..., 0:2], v[..., 2:4], f[1, ..., None])
         return torch.lerp(v[..., 0], v[..., 1], f[2])
 
+    def distance_at(self, p) -> float:
+        """The same trilinear value for one point, in plain numpy (a torch call costs ~0.1 ms of overhead)."""
+        idx = np.minimum(np.maximum((np.asarray(p, dtype=np.float64) - self.origin) / self.voxel, 0.0),
+                         self.shape - 1 - 1e-4)
+        i, j, k = idx.astype(int)
+        fx, fy, fz = idx - (i, j, k)
+        c = self.grid[i:i + 2, j:j + 2, k:k + 2].astype(np.float64)
+        c = c[0] * (1 - fx) + c[1] * fx
+        c = c[0] * (1 - fy) + c[1] * fy
+        return float(c[0] * (1 - fz) + c[1] * fz)
+
     def query_np(self, points: np.ndarray) -> np.ndarray:
         with torch.no_grad():
             t = torch.as_tensor(np.asarray(points, dtype=np.float32), device=self.device)
