@@ -18,7 +18,7 @@ from vlmppi.modes import MODES
 
 @pytest.fixture(scope="module")
 def server():
-    with ConsoleServer("--time-scale", "1.5", "--latency", "1.0") as s:
+    with ConsoleServer("--time-scale", "1.0", "--latency", "1.0") as s:
         yield s
 
 
