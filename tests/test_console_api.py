@@ -147,9 +147,13 @@ def test_five_viewers_see_the_same_state_and_dropped_clients_cost_nothing(server
     url = server.url.replace("http", "ws") + "/ws/telemetry"
     got = [[] for _ in range(5)]
 
+    start = threading.Barrier(5)
+
     def viewer(i):
         with connect(url) as ws:
-            for _ in range(15):
+            start.wait(timeout=10)
+            t0 = time.monotonic()
+            while time.monotonic() - t0 < 1.5:
                 got[i].append(json.loads(ws.recv(timeout=5)))
 
     threads = [threading.Thread(target=viewer, args=(i,)) for i in range(5)]
@@ -157,12 +161,16 @@ def test_five_viewers_see_the_same_state_and_dropped_clients_cost_nothing(server
         t.start()
     for t in threads:
         t.join(timeout=30)
-    assert all(len(g) == 15 for g in got)
-    common = set.intersection(*[{m["seq"] for m in g} for g in got])
-    assert common, "the viewers saw no snapshot in common"
-    seq = min(common)
-    snaps = [next(m for m in g if m["seq"] == seq) for g in got]
-    assert all(s == snaps[0] for s in snaps)
+    assert all(len(g) >= 25 for g in got), [len(g) for g in got]  # each at >= ~17 Hz
+    # the same stream at the same time: overlapping snapshot ranges, equal payloads wherever two saw one
+    assert max(g[0]["seq"] for g in got) < min(g[-1]["seq"] for g in got)
+    by_seq = {}
+    for g in got:
+        for m in g:
+            by_seq.setdefault(m["seq"], []).append(m)
+    shared = [ms for ms in by_seq.values() if len(ms) > 1]
+    assert shared and all(all(m == ms[0] for m in ms) for ms in shared)
+    assert max(g[-1]["t"] for g in got) - min(g[-1]["t"] for g in got) < 0.3
     # clients that vanish mid-stream, on both streams
     for _ in range(10):
         ws = connect(url)
