@@ -122,3 +122,23 @@ def test_bias_decays_as_gamma_to_the_t(settings, apartment, apartment_esdf):
     assert np.allclose(ens.bias[1, k].numpy(), expected, rtol=1e-5)
     assert np.allclose(ens.bias[0, k].numpy(), 0.0) and np.allclose(ens.bias[2, k].numpy(), 0.0)
     assert np.allclose(ens.bias[:, 0].numpy(), 0.0)  # shortest has none
+
+
+def test_optimal_trajectory_path_matches_the_batched_one(settings, apartment, apartment_esdf):
+    """The numpy path that rolls out each mode's updated mean agrees with the torch batch functions."""
+    from vlmppi.planning.ensemble import MppiEnsemble
+    ens = MppiEnsemble(settings.planning, settings.modes, apartment_esdf, apartment.mission, settings.vehicle.radius_m)
+    x = np.array([0.0, 0.0, 1.0, 0.5, 0.1, 0.0, 0.2])
+    for i in range(10):
+        res = ens.step(x, now_s=0.05 * i)
+    x0 = torch.tensor(x, dtype=torch.float32)
+    u = torch.minimum(torch.maximum((ens.U + ens.bias)[:, :, None], ens.u_lo), ens.u_hi)
+    p, v, yaw = rollout(x0, u, ens.dt)
+    d = apartment_esdf.query_planar(p)[:, 0]
+    assert np.allclose(res.states[:, 1:, 0:3], p[:, :, 0].permute(1, 2, 0).numpy(), atol=1e-4)
+    assert np.allclose(res.states[:, 1:, 3:6], v[:, :, 0].permute(1, 2, 0).numpy(), atol=1e-4)
+    assert np.allclose(res.states[:, 1:, 6], yaw[:, 0].numpy(), atol=1e-4)
+    assert np.allclose(res.min_gap, (d - ens.radius).min(-1).values.numpy(), atol=1e-4)
+    hit = costs.collisions(d, ens._d0, ens._step_lengths(x0, p)[:, 0], ens.radius).any(-1).numpy()
+    assert np.array_equal(res.feasible, (res.min_gap >= 0) & ~hit)
+    assert np.allclose(res.states[:, 0], x)

@@ -69,6 +69,8 @@ class MppiEnsemble:
         self.inv_sigma2 = 1.0 / self.sigma ** 2
         lim = [cfg.a_max_mps2] * 3 + [cfg.yaw_rate_max_rps]
         self.u_hi = torch.tensor(lim, dtype=f32, device=dev).view(4, 1, 1, 1)
+        self._u_hi_np = np.array(lim, dtype=np.float64).reshape(4, 1, 1)
+        self._times = np.arange(self.H + 1, dtype=np.float64) * self.dt
         self.u_lo = -self.u_hi
         self.t = torch.arange(1, self.H + 1, dtype=f32, device=dev) * self.dt
         self.U = torch.zeros(4, self.K, self.H, dtype=f32, device=dev)  # learned on top of the bias
@@ -143,6 +145,29 @@ class MppiEnsemble:
         J.addcmul_(r.fade, guides, value=self.cfg.guide_weight)
         return J.sum(-1)
 
+    def _optimal(self, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each mode's optimal trajectory (the rollout of its updated mean), its smallest hull gap and
+        its feasibility. Six sequences of H steps are too few for torch: the same dynamics, lookup and
+        contact rule as the batch (``rollout``, ``Esdf.query_planar``, ``costs.collisions``) in numpy."""
+        lim = self._u_hi_np
+        u = np.clip((self.U + self.bias).cpu().numpy().astype(np.float64), -lim, lim)  # (4, K, H)
+        dt = self.dt
+        a = u[0:3]
+        v = x0[3:6, None, None] + np.cumsum(a, axis=-1) * dt
+        v_prev = np.concatenate([np.broadcast_to(x0[3:6, None, None], (3, self.K, 1)), v[..., :-1]], axis=-1)
+        p = x0[0:3, None, None] + np.cumsum(v_prev * dt + 0.5 * dt * dt * a, axis=-1)
+        yaw = x0[6] + np.cumsum(u[3], axis=-1) * dt
+        d = self.esdf.query_planar_np(p)  # (K, H)
+        min_gap = (d - self.radius).min(axis=-1)
+        p_prev = np.concatenate([np.broadcast_to(x0[0:3, None, None], (3, self.K, 1)), p[..., :-1]], axis=-1)
+        step = np.sqrt(((p - p_prev) ** 2).sum(0))
+        d_prev = np.concatenate([np.full((self.K, 1), float(self._d0)), d[:, :-1]], axis=-1)
+        crossing = ((d < self.radius) | (d_prev + d < step)).any(axis=-1)
+        traj = np.concatenate([np.broadcast_to(x0, (self.K, 1, 7)),
+                               np.concatenate([p, v, yaw[None]], axis=0).transpose(1, 2, 0)], axis=1)
+        feasible = (min_gap >= self.cfg.collision.feasible_clearance_m) & ~crossing
+        return traj, min_gap, feasible
+
     @staticmethod
     def _step_lengths(x0: torch.Tensor, p: torch.Tensor) -> torch.Tensor:
         """|p_t - p_(t-1)| (..., H) for positions p (3, ..., H), p_(-1) = x0."""
@@ -197,18 +222,9 @@ class MppiEnsemble:
         w = w / w.sum(dim=1, keepdim=True)
         # eq. 3 on the effective perturbations (after clamping)
         self.U = self.U + self.cfg.step_size * (w[:, :, None] * (u - mean)).sum(2)
-        u_opt = torch.minimum(torch.maximum((self.U + self.bias)[:, :, None], self.u_lo), self.u_hi)
-        p, v, yaw = rollout(x0, u_opt, self.dt)  # (3, K, 1, H)
-        d_opt = self.esdf.query_planar(p)[:, 0]
-        min_gap = (d_opt - self.radius).min(dim=-1).values
-        crossing = costs.collisions(d_opt, self._d0, self._step_lengths(x0, p)[:, 0], self.radius).any(dim=-1)
-        traj = torch.cat([p[:, :, 0], v[:, :, 0], yaw[None, :, 0]], dim=0).permute(1, 2, 0)  # (K, H, 7)
-        traj = torch.cat([x0.expand(self.K, 1, 7), traj], dim=1)
-        feasible = (min_gap >= self.cfg.collision.feasible_clearance_m) & ~crossing
+        traj, min_gap, feasible = self._optimal(np.asarray(state, dtype=np.float64))
         out = PlanResult(
-            modes=list(self.modes), states=traj.cpu().numpy().astype(np.float64),
-            times=np.concatenate([[0.0], self.t.cpu().numpy()]).astype(np.float64),
-            feasible=feasible.cpu().numpy(), min_gap=min_gap.cpu().numpy().astype(np.float64),
+            modes=list(self.modes), states=traj, times=self._times, feasible=feasible, min_gap=min_gap,
             cost=S[:, 0].cpu().numpy().astype(np.float64), compute_ms=0.0)
         out.compute_ms = (_time.perf_counter() - t0) * 1e3
         return out

@@ -110,6 +110,25 @@ class Esdf:
         c = c[0] * (1 - fy) + c[1] * fy
         return float(c[0] * (1 - fz) + c[1] * fz)
 
+    def query_planar_np(self, p: np.ndarray) -> np.ndarray:
+        """The trilinear lookup in numpy for points given components first, p (3, ...): for small
+        batches, where a torch call's fixed overhead outweighs the work."""
+        shape = p.shape[1:]
+        idx = (p.reshape(3, -1).T - self.origin) / self.voxel
+        idx = np.minimum(np.maximum(idx, 0.0), self.shape - 1 - 1e-4)
+        i0 = idx.astype(np.int64)
+        f = idx - i0
+        g = self.grid
+        i, j, k = i0[:, 0], i0[:, 1], i0[:, 2]
+        fx, fy, fz = f[:, 0], f[:, 1], f[:, 2]
+        c00 = g[i, j, k] * (1 - fx) + g[i + 1, j, k] * fx
+        c01 = g[i, j, k + 1] * (1 - fx) + g[i + 1, j, k + 1] * fx
+        c10 = g[i, j + 1, k] * (1 - fx) + g[i + 1, j + 1, k] * fx
+        c11 = g[i, j + 1, k + 1] * (1 - fx) + g[i + 1, j + 1, k + 1] * fx
+        c0 = c00 * (1 - fy) + c10 * fy
+        c1 = c01 * (1 - fy) + c11 * fy
+        return (c0 * (1 - fz) + c1 * fz).reshape(shape)
+
     def query_np(self, points: np.ndarray) -> np.ndarray:
         with torch.no_grad():
             t = torch.as_tensor(np.asarray(points, dtype=np.float32), device=self.device)
