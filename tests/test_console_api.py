@@ -18,7 +18,8 @@ from vlmppi.modes import MODES
 
 @pytest.fixture(scope="module")
 def server():
-    with ConsoleServer("--time-scale", "1.0", "--latency", "1.0") as s:
+    # slower than real time, so that the whole scripted mission below fits before the goal even on a busy CI machine
+    with ConsoleServer("--time-scale", "0.7", "--latency", "1.0") as s:
         yield s
 
 

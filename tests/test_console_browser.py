@@ -23,7 +23,9 @@ pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not instal
 def test_the_console_page_in_chromium(tmp_path):
     from playwright.sync_api import expect, sync_playwright
     OUT.mkdir(exist_ok=True)
-    with ConsoleServer("--time-scale", "1.0", "--latency", "1.0", viser=True) as server, sync_playwright() as p:
+    # half real time: Chromium rendering the 3D view in software competes for the two cores, and the
+    # mission must still be flying when Hold is clicked
+    with ConsoleServer("--time-scale", "0.5", "--latency", "1.0", viser=True) as server, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
         page = browser.new_page(viewport={"width": 1600, "height": 1000})
         page.goto(server.url + "/")

@@ -15,23 +15,11 @@ from PIL import Image
 from conftest import ROOT
 from fake_vlm import FakeVlm, gemini_image_and_prompt, openai_image_and_prompt
 from vlmppi.config import Settings
+from vlmppi.eval.trials import LANGUAGE_INSTRUCTIONS
 from vlmppi.modes import MODES
 from vlmppi.world import load_scene
 
-# natural instructions in the spirit of the paper's Table II, five per mode
-INSTRUCTIONS = {
-    "shortest": ["fly to the goal efficiently", "take the most direct path", "go straight to the goal",
-                 "fly there the efficient way", "head directly for the target"],
-    "safe_center": ["fly safely and stay away from obstacles", "keep a safe distance from everything",
-                    "stay in the middle of the room", "fly carefully with lots of clearance", "play it safe"],
-    "left_hug": ["fly along the left side", "hug the left wall", "keep to the left", "stay on the left side",
-                 "follow the left wall"],
-    "right_hug": ["fly along the right side", "hug the right wall", "keep to the right", "stay on the right side",
-                  "follow the right wall"],
-    "high_fly": ["fly higher to avoid obstacles", "go over the boxes", "climb and fly high", "fly above the furniture",
-                 "stay high near the ceiling"],
-    "aggressive": ["go as fast as you can", "hurry up", "fly fast to the goal", "full speed", "get there quickly"],
-}
+INSTRUCTIONS = LANGUAGE_INSTRUCTIONS  # the evaluation's own: five natural instructions per mode
 
 
 def _fly(job):
