@@ -3,76 +3,33 @@ with the checks the modes must pass (lateral sign, altitude, speed, clearance, r
 
 from __future__ import annotations
 
-import os
 import statistics
-import sys
-from concurrent.futures import ProcessPoolExecutor
-
-import numpy as np
 
 from ..config import Settings
 from ..modes import MODES
 from ..world.scene import Scene
 from .metrics import intra_mode_rmse
+from .trials import run_trials
 
 COLUMNS = ("time_s", "path_length_m", "avg_speed_mps", "mean_lateral_offset_m", "mean_altitude_m",
            "min_clearance_m", "p5_clearance_m")
 
 
-def _fly_one(job):
-    settings_json, scene, mode, seed, threads = job
-    if threads:
-        import torch
-        torch.set_num_threads(threads)
-    from ..runtime.flight import fly_mode, track_arrays
-    settings = Settings.model_validate_json(settings_json)
-    f = fly_mode(settings, scene, mode, seed)
-    _, p, _, _ = track_arrays(f.result)
-    return mode, seed, f.summary, p
-
-
-def fly_trials(settings: Settings, scene: Scene, modes: list[int], trials: int, workers: int = 1,
-               progress: bool = False):
-    from ..runtime.flight import world_for
-    world_for(scene, settings)  # build and cache the ESDF once, before the workers start
-    jobs = [(settings.model_dump_json(), scene, m, s, 1 if workers > 1 else 0) for m in modes for s in range(trials)]
-    results = []
-    if workers > 1:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
-            it = ex.map(_fly_one, jobs)
-            for i, r in enumerate(it):
-                results.append(r)
-                if progress:
-                    _progress(i + 1, len(jobs))
-    else:
-        for i, j in enumerate(jobs):
-            results.append(_fly_one(j))
-            if progress:
-                _progress(i + 1, len(jobs))
-    return results
-
-
-def _progress(done: int, total: int) -> None:
-    end = "\n" if done == total or not sys.stderr.isatty() else ""
-    if sys.stderr.isatty() or done == total or done % 10 == 0:
-        print(f"\r{done}/{total} flights", end=end, file=sys.stderr, flush=True)
-
-
 def modes_table(settings: Settings, scene: Scene, trials: int = 5, workers: int = 1,
                 modes: list[int] | None = None, progress: bool = False) -> dict:
     modes = list(range(len(MODES))) if modes is None else modes
-    results = fly_trials(settings, scene, modes, trials, workers, progress)
+    results = run_trials(settings, scene, "modes", trials, workers, progress, modes=[MODES[m].key for m in modes])
     rows = {}
     for m in modes:
-        rs = [r for r in results if r[0] == m]
-        summaries = [r[2] for r in rs]
+        rs = [r for r in results if r.mode == MODES[m].key]
+        summaries = [r.summary for r in rs]
         row = {"trials": len(rs), "reached": sum(s["reached_goal"] for s in summaries),
                "collisions": sum(s["collided"] for s in summaries)}
         for c in COLUMNS:
             vals = [s[c] for s in summaries]
             row[c] = round(statistics.mean(vals), 3)
             row[c + "_std"] = round(statistics.pstdev(vals), 3)
-        row["rmse_m"] = round(intra_mode_rmse([r[3] for r in rs]), 3)
+        row["rmse_m"] = round(intra_mode_rmse([r.track[:, 1:4] for r in rs]), 3)
         rows[MODES[m].key] = row
     return {"scene": scene.name, "trials": trials, "modes": rows, "checks": signature_checks(rows),
             "all_reached": all(r["reached"] == r["trials"] and r["collisions"] == 0 for r in rows.values())}

@@ -7,7 +7,6 @@ so anyone can recompute it.
 from __future__ import annotations
 
 import csv
-import statistics
 from pathlib import Path
 
 import numpy as np
@@ -61,13 +60,17 @@ def track_metrics(track: np.ndarray, scene: Scene, esdf: Esdf, radius_m: float) 
             "active_time_s": active, "time_s": duration}
 
 
-def modes_table(trials: list[Trial], scene: Scene, esdf: Esdf, radius_m: float) -> list[dict]:
-    rows = []
+def _by_mode(trials: list[Trial], scene: Scene, esdf: Esdf, radius_m: float):
+    """(mode, its trials, their track metrics) for each mode that was flown, in catalog order."""
     for m in MODES:
         ts = [x for x in trials if x.mode == m.key]
-        if not ts:
-            continue
-        ms = [track_metrics(x.track, scene, esdf, radius_m) for x in ts]
+        if ts:
+            yield m, ts, [track_metrics(x.track, scene, esdf, radius_m) for x in ts]
+
+
+def modes_table(trials: list[Trial], scene: Scene, esdf: Esdf, radius_m: float) -> list[dict]:
+    rows = []
+    for m, ts, ms in _by_mode(trials, scene, esdf, radius_m):
         row = {"mode": m.key, "trials": len(ts), "reached": sum(x.summary["reached_goal"] for x in ts)}
         for c in ("path_length_m", "avg_speed_mps", "mean_lateral_offset_m"):
             row[c], row[c + "_std"] = _ms(r[c] for r in ms)
@@ -78,11 +81,7 @@ def modes_table(trials: list[Trial], scene: Scene, esdf: Esdf, radius_m: float) 
 
 def language_table(trials: list[Trial], scene: Scene, esdf: Esdf, radius_m: float) -> list[dict]:
     rows = []
-    for m in MODES:
-        ts = [x for x in trials if x.mode == m.key]
-        if not ts:
-            continue
-        ms = [track_metrics(x.track, scene, esdf, radius_m) for x in ts]
+    for m, ts, ms in _by_mode(trials, scene, esdf, radius_m):
         first = [next((d for d in x.decisions if d["outcome"] == "ok"), None) for x in ts]
         lat = [d["latency_s"] for x in ts for d in x.decisions if d["outcome"] == "ok" and d["latency_s"] is not None]
         row = {"mode": m.key, "trials": len(ts),

@@ -29,7 +29,6 @@ def world_for(scene: Scene, settings: Settings) -> Esdf:
 def check_mission(scene: Scene, esdf: Esdf, radius_m: float) -> None:
     """Start and goal must lie inside the map and in free space with room for the drone."""
     for what, p in (("start", scene.mission.start), ("goal", scene.mission.goal)):
-        lo, hi = scene.bounds()
         if not esdf.contains(p):
             raise SceneError(f"{what} {fmt(p)} is outside the map {fmt(esdf.lo)} .. {fmt(esdf.hi)}")
         d = float(esdf.query_np(p[None])[0])
@@ -79,7 +78,7 @@ def fly_language(settings: Settings, scene: Scene, instructions: list[tuple[floa
                                    sim_time=True, line_width=settings.camera.line_width_px,
                                    always_render=always_render)
     loop = MissionLoop(settings=settings, scene=scene, esdf=esdf, vehicle=vehicle, planner=planner,
-                       mode=MODES.index(MODES[0]), grounding=grounding, query_planner=query_planner,
+                       mode=0, grounding=grounding, query_planner=query_planner,
                        instructions=sorted(instructions))
     try:
         result = loop.run()

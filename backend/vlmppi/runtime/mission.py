@@ -7,7 +7,6 @@ is due. The planner always plans all six modes; the tracker follows the selected
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -87,9 +86,6 @@ class MissionLoop:
         self.enabled = [True] * len(MODES)  # modes on the selector's menu
         self.land_z = float(self.scene.bounds()[0][2]) + 0.15
         self.timeline: list[dict] = [{"t": 0.0, "key": MODES[self.mode].key, "source": self.mode_source}]
-        self.camera = None
-        if self.grounding is not None:
-            self.camera = self.grounding.camera
 
     @property
     def row(self) -> int:

@@ -147,9 +147,9 @@ class MissionService:
     def fpv_wanted(self) -> bool:
         return self._watchers > 0 or time.monotonic() - self._last_fpv_request < 2.0
 
-    def _maybe_render(self, force: bool = False) -> None:
+    def _maybe_render(self) -> None:
         now = time.monotonic()
-        if not force and (not self.fpv_wanted() or now < self._last_render + self.fpv_period):
+        if not self.fpv_wanted() or now < self._last_render + self.fpv_period:
             return
         # keep a steady schedule (not "period after the last one"), without bursts after a pause
         self._last_render = max(self._last_render + self.fpv_period, now - self.fpv_period)

@@ -13,7 +13,6 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from ..grounding.overlay import hex_rgb
-from ..modes import MODES
 from ..world.scene import Scene
 
 log = logging.getLogger(__name__)
