@@ -204,3 +204,10 @@ grounding:
     # override the API endpoint (a proxy or a test server)
     base_url: null
     jpeg_quality: 85
+record:
+  # record every flight; `--no-record` turns it off for one command
+  enabled: true
+  # close the open chunk and flush the file this often
+  flush_s: 1.0
+  # query overlays encoded for the record
+  jpeg_quality: 80

@@ -3,6 +3,8 @@
 const $ = (id) => document.getElementById(id);
 let modes = [];
 let last = null;
+let replay = null;  // set when the console replays a record: {reason}
+let scrubbing = false;
 let token = localStorage.getItem("vlmppi-token") || "";
 const history = JSON.parse(localStorage.getItem("vlmppi-history") || "[]");
 
@@ -90,11 +92,53 @@ function update(s) {
     b.classList.toggle("disabled-mode", !!c && !c.enabled);
   }
   $("auto").classList.toggle("active", s.mode_source !== "lock");
+  if (replay) { updateReplay(s.replay); return; }
   const flying = !["idle", "goal", "collision", "timeout", "landed"].includes(s.flight_state);
   $("start").disabled = flying;
   $("resume").disabled = s.flight_state !== "holding";
   $("land").disabled = !flying;
   $("hold").disabled = !flying;
+}
+
+// --- replay: a timeline instead of the controls ---------------------------------------------------------
+
+const CONTROLS = ["hold", "start", "resume", "land", "reset", "auto", "instruction"];
+
+function enterReplay(file) {
+  replay = { reason: `Replay of ${file}: controls are disabled — this is a recorded flight (run vlmppi serve to fly)` };
+  $("replay-bar").hidden = false;
+  $("replay-note").textContent = replay.reason;
+  const all = CONTROLS.map($).concat([...document.querySelectorAll(".mode-btn, [data-enable]")]);
+  for (const el of all) { el.disabled = true; el.title = replay.reason; }
+  $("instruction").placeholder = "replay: no instructions to a recorded flight";
+  $("replay-play").onclick = () => replayControl({ action: last && last.replay && last.replay.playing ? "pause" : "play" });
+  const scrub = $("replay-scrub");
+  scrub.oninput = () => { scrubbing = true; $("replay-time").textContent = timeText(Number(scrub.value), Number(scrub.max)); };
+  scrub.onchange = async () => { await replayControl({ action: "seek", t: Number(scrub.value) }); scrubbing = false; };
+  $("replay-speed").onchange = () => replayControl({ action: last && last.replay && last.replay.playing ? "play" : "pause",
+    speed: Number($("replay-speed").value) });
+}
+
+function timeText(t, d) { return `${t.toFixed(1)} / ${d.toFixed(1)} s`; }
+
+async function replayControl(body) {
+  let r;
+  try {
+    r = await fetch("/api/replay", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
+  } catch (e) { say("server unreachable: " + e); return null; }
+  const data = await r.json().catch(() => ({}));
+  if (!r.ok) { say(data.detail || ("error " + r.status)); return null; }
+  updateReplay(data);
+  return data;
+}
+
+function updateReplay(rp) {
+  if (!rp) return;
+  $("replay-play").textContent = rp.playing ? "Pause" : "Play";
+  const scrub = $("replay-scrub");
+  scrub.max = rp.duration_s;
+  if (!scrubbing) { scrub.value = rp.t; $("replay-time").textContent = timeText(rp.t, rp.duration_s); }
+  $("replay-play").dataset.playing = String(rp.playing);
 }
 
 function connect() {
@@ -150,6 +194,12 @@ async function init() {
   modes = await (await fetch("/api/modes")).json();
   renderModes();
   renderHistory();
+  if (cfg.replay) {
+    const rp = await (await fetch("/api/replay")).json();
+    enterReplay(rp.file.split("/").slice(-2).join("/"));
+    $("replay-speed").value = String(rp.speed);
+    updateReplay(rp);
+  }
   $("instruction-form").onsubmit = async (e) => {
     e.preventDefault();
     const text = $("instruction").value;

@@ -1,5 +1,6 @@
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -7,6 +8,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "backend"))
 os.environ.setdefault("MUJOCO_GL", "egl")
+# every flight the tests fly is recorded (the recorder is exercised everywhere), into a folder of this session
+RECORD_DIR = Path(os.environ.setdefault("VLMPPI_RECORD__DIR", tempfile.mkdtemp(prefix="vlmppi-runs-")))
 
 
 @pytest.fixture(scope="session")

@@ -1,4 +1,4 @@
-"""Start `vlmppi serve` as a real process on free loopback ports and wait until it answers."""
+"""Start `vlmppi serve` (or `vlmppi replay`) as a real process on free loopback ports and wait until it answers."""
 
 from __future__ import annotations
 
@@ -14,13 +14,14 @@ from fake_vlm import free_port
 
 
 class ConsoleServer:
-    def __init__(self, *args: str, host: str = "127.0.0.1", env: dict | None = None, viser: bool = False):
+    def __init__(self, *args: str, host: str = "127.0.0.1", env: dict | None = None, viser: bool = False,
+                 command: str = "serve"):
         self.port = free_port()
         self.viser_port = free_port() if viser else 0
         self.host = host
         e = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), **(env or {}))
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "vlmppi.cli", "serve", "--host", host, "--port", str(self.port),
+            [sys.executable, "-m", "vlmppi.cli", command, "--host", host, "--port", str(self.port),
              "--viser-port", str(self.viser_port), *args],
             cwd=ROOT, env=e, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.url = f"http://127.0.0.1:{self.port}"

@@ -3,6 +3,8 @@ and WebSocket clients, the headless sim underneath."""
 
 import io
 import json
+import socket
+import struct
 import threading
 import time
 
@@ -144,7 +146,7 @@ def test_bad_json_is_a_422(server):
     assert r.status_code == 422 and "not valid JSON" in r.json()["detail"]
 
 
-def test_five_viewers_see_the_same_state_and_dropped_clients_cost_nothing(server):
+def test_five_viewers_see_the_same_state_and_clients_vanishing_mid_frame_cost_nothing(server):
     url = server.url.replace("http", "ws") + "/ws/telemetry"
     got = [[] for _ in range(5)]
 
@@ -172,17 +174,35 @@ def test_five_viewers_see_the_same_state_and_dropped_clients_cost_nothing(server
     shared = [ms for ms in by_seq.values() if len(ms) > 1]
     assert shared and all(all(m == ms[0] for m in ms) for ms in shared)
     assert max(g[-1]["t"] for g in got) - min(g[-1]["t"] for g in got) < 0.3
-    # clients that vanish mid-stream, on both streams
-    for _ in range(10):
-        ws = connect(url)
-        ws.recv(timeout=5)
-        ws.socket.close()
-        with httpx.stream("GET", server.url + "/stream/fpv", timeout=10) as s:
-            next(s.iter_bytes())
+    # clients that vanish mid-frame, 50 in a row on each stream: a few bytes of a frame read, then a reset
+    for _ in range(50):
+        vanish_mid_frame(server.port, WS_REQUEST)
+        vanish_mid_frame(server.port, b"GET /stream/fpv HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
     assert httpx.get(server.url + "/api/health", timeout=5).status_code == 200
     s1 = server.state()
     time.sleep(0.5)
     assert server.state()["seq"] > s1["seq"]  # still publishing
+    with connect(url) as ws:  # and a new viewer is served as before
+        assert json.loads(ws.recv(timeout=5))["seq"] > s1["seq"]
+    r = httpx.get(server.url + "/api/fpv.jpg", timeout=10)
+    assert r.status_code == 200 and r.content[:2] == b"\xff\xd8"
+
+
+WS_REQUEST = (b"GET /ws/telemetry HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+              b"Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n")
+
+
+def vanish_mid_frame(port: int, request: bytes) -> None:
+    """A client that asks, reads the response head and part of the first frame, and is gone (TCP reset)."""
+    with socket.create_connection(("127.0.0.1", port), timeout=10) as sock:
+        sock.sendall(request)
+        got = b""
+        while b"\r\n\r\n" not in got or len(got.split(b"\r\n\r\n", 1)[1]) < 200:
+            chunk = sock.recv(256)
+            assert chunk, "the server closed first"
+            got += chunk
+        assert got.startswith((b"HTTP/1.1 101", b"HTTP/1.1 200"))
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))  # reset, not a clean close
 
 
 def test_schema_in_shared_is_fresh():

@@ -64,3 +64,58 @@ def test_the_console_page_in_chromium(tmp_path):
         expect(page.locator("#connection")).to_have_attribute("data-connected", "false", timeout=10000)
         expect(page.locator("#connection")).to_contain_text("server gone")
         browser.close()
+
+
+def test_a_replay_in_chromium(tmp_path):
+    """`vlmppi replay` of a recorded flight: the controls are disabled and say why; Play moves the drone in
+    the telemetry the page receives; the scrubber seeks."""
+    import json
+    import subprocess
+    import sys
+    from playwright.sync_api import expect, sync_playwright
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), VLMPPI_RECORD__DIR=str(tmp_path))
+    r = subprocess.run([sys.executable, "-m", "vlmppi.cli", "fly", "--prompt", "keep to the left", "--json"], cwd=ROOT,
+                       env=env, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    record = json.loads(r.stdout.splitlines()[-1])["record"]
+    OUT.mkdir(exist_ok=True)
+    with ConsoleServer(record, "--speed", "2", command="replay", viser=True) as server, sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        page = browser.new_page(viewport={"width": 1600, "height": 1000})
+        received = []
+
+        def on_ws(ws):
+            if ws.url.endswith("/ws/telemetry"):  # not viser's own socket in the 3D view's frame
+                ws.on("framereceived", lambda payload: received.append(json.loads(payload)))
+        page.on("websocket", on_ws)
+        page.goto(server.url + "/")
+        expect(page.locator("#connection")).to_have_attribute("data-connected", "true", timeout=15000)
+        expect(page.locator("#replay-bar")).to_be_visible()
+        for sel in ("#start", "#hold", "#land", "#reset", "#auto", "#instruction", '.mode-btn[data-mode="left_hug"]'):
+            expect(page.locator(sel)).to_be_disabled()
+            expect(page.locator(sel)).to_have_attribute("title", "Replay of " + "/".join(record.split("/")[-2:])
+                                                         + ": controls are disabled — this is a recorded flight "
+                                                           "(run vlmppi serve to fly)")
+        expect(page.locator("#replay-note")).to_contain_text("controls are disabled")
+        page.wait_for_timeout(1000)  # (sync Playwright delivers events only while it waits)
+        assert received and all(m["replay"]["t"] == 0.0 and not m["replay"]["playing"] for m in received)
+        n0 = len(received)
+        page.click("#replay-play")
+        expect(page.locator("#replay-play")).to_have_text("Pause", timeout=5000)
+        page.wait_for_timeout(2500)
+        after = received[n0:]
+        ts = [m["t"] for m in after]
+        assert ts == sorted(ts) and ts[-1] - ts[0] > 3.0  # about 2x real time
+        moved = [m["position"] for m in after]
+        assert sum((a - b) ** 2 for a, b in zip(moved[-1], moved[0])) ** 0.5 > 1.0  # the drone moves
+        assert {m["mode"] for m in after} >= {"left_hug"}
+        page.click("#replay-play")
+        expect(page.locator("#replay-play")).to_have_text("Play", timeout=5000)
+        page.locator("#replay-scrub").fill("2")
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and server.state()["t"] != 2.0:
+            time.sleep(0.1)
+        assert server.state()["t"] == 2.0 and not server.state()["replay"]["playing"]
+        expect(page.locator("#replay-time")).to_contain_text("2.0 /")
+        page.screenshot(path=str(OUT / "replay.png"), full_page=True)
+        browser.close()

@@ -39,3 +39,10 @@ def test_drive_console():
         r = run("examples/drive_console.py", "--url", s.url, "--seconds", "4", "keep to the right")
         assert any(mode == "right_hug" and state == "flying" for _, mode, state in r["timeline"])
         assert s.state()["flight_state"] == "holding"
+
+
+def test_read_a_record():
+    r = run("examples/read_a_record.py")
+    assert r["complete"] and r["outcome"]["outcome"] == "goal" and r["outcome"]["modes"] == ["high_fly"]
+    assert abs(r["counts"]["/telemetry"] - (r["duration_s"] / 0.02 + 1)) <= 1  # 50 Hz from t = 0, and the end
+    assert r["max_altitude_m"] > 1.8  # high_fly climbs

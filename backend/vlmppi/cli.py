@@ -28,12 +28,14 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
 def _load(args):
     from .config import Settings
     from .world.scene import load_scene
-    settings = Settings()
+    settings = _apply_args(Settings(), args)
     scene = load_scene(args.scene, settings.world.scenes_dir, start=args.start, goal=args.goal)
     return settings, scene
 
 
-def _settings_with_selector(settings, args):
+def _apply_args(settings, args):
+    if getattr(args, "no_record", False):
+        settings.record.enabled = False
     if getattr(args, "selector", None):
         settings.grounding.selector = args.selector
     if getattr(args, "latency", None) is not None:
@@ -54,22 +56,25 @@ def cmd_fly(args) -> int:
     except ValueError as e:
         raise UsageError(str(e)) from None
     settings, scene = _load(args)
-    _settings_with_selector(settings, args)
     if args.timeout is not None:
         settings.mission.timeout_s = args.timeout
+    if args.time_scale < 0:
+        raise UsageError(f"--time-scale must be >= 0, got {args.time_scale}")
     if language:
         instructions = ([(0.0, args.prompt)] if args.prompt is not None else []) + [(float(t), x) for t, x in args.at]
         try:
             selector = make_selector(settings)
             esdf = world_for(scene, settings)
-            flight = fly_language(settings, scene, instructions, selector=selector, seed=args.seed, esdf=esdf)
+            flight = fly_language(settings, scene, instructions, selector=selector, seed=args.seed, esdf=esdf,
+                                  time_scale=args.time_scale)
         except (InstructionError, SelectorError) as e:
             raise UsageError(str(e)) from None
         out = {"scene": scene.name, "selector": selector.name, "seed": args.seed, **flight.summary}
     else:
         esdf = world_for(scene, settings)
-        flight = fly_mode(settings, scene, mode.index, seed=args.seed, esdf=esdf)
+        flight = fly_mode(settings, scene, mode.index, seed=args.seed, esdf=esdf, time_scale=args.time_scale)
         out = {"scene": scene.name, "mode": mode.key, "seed": args.seed, **flight.summary}
+    out["record"] = str(flight.record) if flight.record else None
     if args.out:
         write_track_csv(flight.result, args.out)
     if args.json:
@@ -85,7 +90,6 @@ def cmd_ground(args) -> int:
     from .grounding.selectors import SelectorError
     from .runtime.ground import ground
     settings, scene = _load(args)
-    _settings_with_selector(settings, args)
     try:
         res = ground(settings, scene, args.prompt, overlay_path=args.overlay, seed=args.seed)
     except (InstructionError, SelectorError) as e:
@@ -100,13 +104,12 @@ def cmd_ground(args) -> int:
 
 
 def cmd_serve(args) -> int:
-    import uvicorn
     from .grounding.selectors import SelectorError
     from .runtime.service import MissionService
     from .server.app import create_app, is_loopback
     from .config import Settings
     settings = Settings()
-    _settings_with_selector(settings, args)
+    _apply_args(settings, args)
     try:
         service = MissionService(settings, scene=args.scene, start=args.start, goal=args.goal,
                                  selector=args.selector, time_scale=args.time_scale)
@@ -127,6 +130,15 @@ def cmd_serve(args) -> int:
               "clients can only watch", file=sys.stderr)
     print(f"vlmppi console: http://{args.host}:{args.port}/  (3D view: "
           f"{'http://%s:%d/' % (args.host, viser_port) if viser_port else 'off'}; API docs: /docs)", flush=True)
+    return _run_console(app, args, service, bridge)
+
+
+def _run_console(app, args, service, bridge) -> int:
+    """uvicorn until Ctrl-C or SIGTERM, then the 3D view and the service stop (the flight record is closed)."""
+    import signal
+    import uvicorn
+    # uvicorn re-raises SIGTERM once it has shut down; as SystemExit it ends through the `finally` below
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
     try:
         uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
     finally:
@@ -134,6 +146,47 @@ def cmd_serve(args) -> int:
             bridge.stop()
         service.stop()
     return 0
+
+
+def cmd_runs(args) -> int:
+    from .config import Settings
+    from .runtime.records import list_runs
+    root = Path(args.dir) if args.dir else Settings().record.dir
+    runs = list_runs(root)
+    if args.json:
+        print(json.dumps(runs))
+        return 0
+    if not runs:
+        print(f"no flight records under {root}")
+        return 0
+    print(f"{'record':<58} {'scene':<10} {'started':<19} {'duration':>8}  {'outcome':<12} modes")
+    for r in runs:
+        print(f"{r['path']:<58} {r['scene']:<10} {r['started']:<19} {r['duration_s']:>7.1f}s  {r['outcome']:<12} "
+              f"{', '.join(r['modes'])}")
+    return 0
+
+
+def cmd_replay(args) -> int:
+    from .config import Settings
+    from .runtime.records import RecordError
+    from .runtime.replay import ReplayService
+    from .server.app import create_app
+    if args.speed <= 0 or args.speed > 64:
+        raise UsageError(f"--speed must be in (0, 64], got {args.speed}")
+    try:
+        service = ReplayService(Settings(), Path(args.record), speed=args.speed)
+    except RecordError as e:
+        raise UsageError(str(e)) from None
+    bridge = None
+    if args.viser_port:
+        from .server.viser_bridge import ViserBridge
+        bridge = ViserBridge(service, host=args.host, port=args.viser_port)
+    app = create_app(service, host=args.host, viser_port=args.viser_port or None)
+    service.start_thread()
+    if bridge:
+        bridge.start()
+    print(f"vlmppi replay of {args.record} ({service.duration_s:.1f} s): http://{args.host}:{args.port}/", flush=True)
+    return _run_console(app, args, service, bridge)
 
 
 def cmd_schema(args) -> int:
@@ -149,7 +202,6 @@ def cmd_schema(args) -> int:
 def cmd_eval(args) -> int:
     from .eval.suite import run_eval
     settings, scene = _load(args)
-    _settings_with_selector(settings, args)
     if args.trials < 1:
         raise UsageError("--trials must be at least 1")
     from .modes import resolve_mode
@@ -218,6 +270,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--timeout", type=float, help="sim seconds before the flight is called a timeout")
     f.add_argument("--out", help="write the flown track as CSV")
     f.add_argument("--json", action="store_true", help="last stdout line is one JSON object")
+    f.add_argument("--no-record", action="store_true", help="do not write the flight record (MCAP)")
+    f.add_argument("--time-scale", type=float, default=0.0, help="pace to this multiple of real time; 0 (default) "
+                                                                  "flies as fast as the CPU allows")
     f.set_defaults(fn=cmd_fly)
 
     g = sub.add_parser("ground", help="plan the candidates at the start, draw the overlay, ask the selector")
@@ -237,7 +292,21 @@ def build_parser() -> argparse.ArgumentParser:
     sv.add_argument("--viser-port", type=int, default=8080, help="0 turns the 3D view off")
     sv.add_argument("--time-scale", type=float, default=1.0, help="sim speed x real time; 0 = as fast as possible")
     sv.add_argument("--latency", type=float, help="the offline selector's synthetic latency, seconds")
+    sv.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
     sv.set_defaults(fn=cmd_serve)
+
+    rp = sub.add_parser("replay", help="the console showing a recorded flight (MCAP) on a timeline")
+    rp.add_argument("record", help="a flight record, e.g. runs/<time>-<scene>/flight.mcap")
+    rp.add_argument("--speed", type=float, default=1.0, help="replay speed x real time")
+    rp.add_argument("--host", default="127.0.0.1")
+    rp.add_argument("--port", type=int, default=8000)
+    rp.add_argument("--viser-port", type=int, default=8080, help="0 turns the 3D view off")
+    rp.set_defaults(fn=cmd_replay)
+
+    rn = sub.add_parser("runs", help="list recorded flights: scene, duration, modes, outcome")
+    rn.add_argument("--dir", help="where the run folders are (default: record.dir, ./runs)")
+    rn.add_argument("--json", action="store_true")
+    rn.set_defaults(fn=cmd_runs)
 
     b = sub.add_parser("bench", help="planner and flight benchmarks")
     b.add_argument("--iterations", type=int, default=200)
@@ -252,6 +321,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     t.add_argument("--modes", help="comma-separated subset of modes (keys or indices); default all six")
     t.add_argument("--json", action="store_true")
+    t.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
     t.set_defaults(fn=cmd_table)
     e = sub.add_parser("eval", help="the paper's tables and figures, headless, into --out")
     _scene_args(e)
@@ -262,6 +332,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--modes", help="comma-separated subset of modes; default all six")
     e.add_argument("--selector", choices=["offline", "openai", "gemini"])
     e.add_argument("--json", action="store_true")
+    e.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
     e.set_defaults(fn=cmd_eval)
 
     sc = sub.add_parser("schema", help="the JSON schema of the API messages (shared/api.schema.json)")

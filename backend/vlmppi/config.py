@@ -232,6 +232,14 @@ class GroundingConfig(BaseModel):
     gemini: GeminiSelectorConfig = GeminiSelectorConfig()
 
 
+class RecordConfig(BaseModel):
+    """Flight records: one MCAP file per flight (fly, serve, eval), Foxglove schemas, crash-safe."""
+    enabled: bool = Field(True, description="record every flight; `--no-record` turns it off for one command")
+    dir: Path = Field(Path("runs"), description="run folders runs/<time>-<scene>/ go here (relative: to the working directory)")
+    flush_s: float = Field(1.0, gt=0, le=1.0, description="close the open chunk and flush the file this often")
+    jpeg_quality: int = Field(80, ge=10, le=100, description="query overlays encoded for the record")
+
+
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="VLMPPI_", env_nested_delimiter="__", extra="forbid")
 
@@ -245,6 +253,7 @@ class Settings(BaseSettings):
     mission: MissionConfig = MissionConfig()
     camera: CameraConfig = CameraConfig()
     grounding: GroundingConfig = GroundingConfig()
+    record: RecordConfig = RecordConfig()
 
     @classmethod
     def settings_customise_sources(cls, settings_cls: type[BaseSettings], init_settings: PydanticBaseSettingsSource,
@@ -261,7 +270,7 @@ def load_settings(**overrides) -> Settings:
     return Settings(**overrides)
 
 
-MACHINE_PATHS = frozenset({"world.cache_dir", "world.scenes_dir"})
+MACHINE_PATHS = frozenset({"world.cache_dir", "world.scenes_dir", "record.dir"})
 
 
 def settings_yaml(settings: BaseModel, skip: frozenset[str] = frozenset(), prefix: str = "") -> str:

@@ -6,15 +6,19 @@ trial is fixed by (mode, trial number), so the same command gives the same numbe
 
 from __future__ import annotations
 
+import logging
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from ..config import Settings
 from ..modes import MODES
 from ..world.scene import Scene
+
+log = logging.getLogger(__name__)
 
 # natural instructions per mode in the spirit of the paper's Table II; trial i uses the i-th (cycling)
 LANGUAGE_INSTRUCTIONS: dict[str, list[str]] = {
@@ -45,7 +49,7 @@ class Trial:
 
 
 def _run(job) -> Trial:
-    suite, settings_json, scene, mode, trial, instruction, threads = job
+    suite, settings_json, scene, mode, trial, instruction, threads, record = job
     if threads:
         import torch
         torch.set_num_threads(threads)
@@ -53,13 +57,28 @@ def _run(job) -> Trial:
     settings = Settings.model_validate_json(settings_json)
     index = [m.key for m in MODES].index(mode)
     if suite == "modes":
-        f = fly_mode(settings, scene, index, seed=trial)
+        f = fly_mode(settings, scene, index, seed=trial, record=record)
     else:
-        f = fly_language(settings, scene, [(0.0, instruction)], seed=trial)
+        f = fly_language(settings, scene, [(0.0, instruction)], seed=trial, record=record)
     t, p, v, yaw = track_arrays(f.result)
     track = np.column_stack([t, p, v, yaw])
     return Trial(suite=suite, mode=mode, trial=trial, instruction=instruction, summary=f.summary, track=track,
                  track_modes=[MODES[s.mode].key for s in f.result.track], decisions=f.result.decisions)
+
+
+def _record_folder(settings: Settings, scene: Scene, suite: str) -> Path | None:
+    """One run folder for a suite's flights (runs/<time>-<scene>-<suite>/), or None: recording off, or the
+    folder cannot be made (one warning; the trials fly)."""
+    if not settings.record.enabled:
+        return None
+    from ..runtime.recording import run_folder
+    folder = run_folder(settings.record.dir, f"{scene.name}-{suite}")
+    try:
+        folder.mkdir(parents=True)
+    except OSError as e:
+        log.warning("flight record: cannot write %s (%s); these trials are not recorded", folder, e)
+        return None
+    return folder
 
 
 def run_trials(settings: Settings, scene: Scene, suite: str, trials: int, workers: int = 1,
@@ -67,11 +86,13 @@ def run_trials(settings: Settings, scene: Scene, suite: str, trials: int, worker
     from ..runtime.flight import world_for
     world_for(scene, settings)  # build and cache the ESDF once, before the workers start
     modes = modes or [m.key for m in MODES]
+    folder = _record_folder(settings, scene, suite)
     jobs = []
     for mode in modes:
         for i in range(trials):
             instr = LANGUAGE_INSTRUCTIONS[mode][i % len(LANGUAGE_INSTRUCTIONS[mode])] if suite == "language" else None
-            jobs.append((suite, settings.model_dump_json(), scene, mode, i, instr, 1 if workers > 1 else 0))
+            record = False if folder is None else folder / f"{suite}-{mode}-{i}.mcap"
+            jobs.append((suite, settings.model_dump_json(), scene, mode, i, instr, 1 if workers > 1 else 0, record))
     out: list[Trial] = []
 
     def tick(done):

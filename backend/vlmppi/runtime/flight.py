@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import statistics
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,7 +17,9 @@ from ..planning.ensemble import MppiEnsemble, heading_to_goal
 from ..sim.vehicle import MujocoVehicle
 from ..world.esdf import Esdf, load_or_build_esdf
 from ..world.scene import Scene, SceneError
+from .clock import SimClock, WallClock
 from .mission import FlightResult, MissionLoop
+from .recording import NullRecorder, open_recorder
 
 
 def world_for(scene: Scene, settings: Settings) -> Esdf:
@@ -46,21 +49,37 @@ def fmt(p) -> str:
 class Flight:
     result: FlightResult
     summary: dict
+    record: Path | None = None  # the flight's MCAP file, when it was recorded
 
 
-def fly_mode(settings: Settings, scene: Scene, mode: int, seed: int = 0, esdf: Esdf | None = None) -> Flight:
+def recorder_for(settings: Settings, scene: Scene, record: bool | Path, meta: dict):
+    """record: True = a new run folder under settings.record.dir, a Path = that file, False = none."""
+    if record is False:
+        return NullRecorder()
+    return open_recorder(settings, scene, "fly", meta, path=None if record is True else Path(record))
+
+
+def fly_mode(settings: Settings, scene: Scene, mode: int, seed: int = 0, esdf: Esdf | None = None,
+             record: bool | Path = True, time_scale: float = 0.0) -> Flight:
+    """time_scale > 0 paces the flight to that multiple of real time (WallClock); 0 flies as fast as it can."""
     esdf = esdf or world_for(scene, settings)
+    recorder = recorder_for(settings, scene, record, {"mode": MODES[mode].key, "seed": seed})
     yaw0 = heading_to_goal(scene.mission)
     vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
     planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m,
                            seed=seed)
-    loop = MissionLoop(settings=settings, scene=scene, esdf=esdf, vehicle=vehicle, planner=planner, mode=mode)
-    result = loop.run()
-    return Flight(result=result, summary=summarize(result, scene, esdf, settings))
+    loop = MissionLoop(settings=settings, scene=scene, esdf=esdf, vehicle=vehicle, planner=planner, mode=mode,
+                       recorder=recorder, clock=_clock(time_scale))
+    try:
+        result = loop.run()
+    finally:
+        recorder.close()
+    return Flight(result=result, summary=summarize(result, scene, esdf, settings), record=recorder.path)
 
 
 def fly_language(settings: Settings, scene: Scene, instructions: list[tuple[float, str]], selector=None,
-                 seed: int = 0, esdf: Esdf | None = None, always_render: bool = False) -> Flight:
+                 seed: int = 0, esdf: Esdf | None = None, always_render: bool = False,
+                 record: bool | Path = True, time_scale: float = 0.0) -> Flight:
     """A language-conditioned flight: instructions [(t, text)] go to the selector at those sim times."""
     from ..grounding.camera import PinholeCamera
     from ..grounding.scheduler import GroundingScheduler, check_instruction
@@ -69,28 +88,35 @@ def fly_language(settings: Settings, scene: Scene, instructions: list[tuple[floa
         check_instruction(text, settings.grounding.instruction_max_chars)
     esdf = esdf or world_for(scene, settings)
     selector = selector or make_selector(settings)
+    recorder = recorder_for(settings, scene, record, {"selector": selector.name, "seed": seed,
+                                                      "instructions": json.dumps(instructions)})
     yaw0 = heading_to_goal(scene.mission)
     vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
     r = settings.vehicle.radius_m
     planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
     query_planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
     grounding = GroundingScheduler(settings.grounding, selector, PinholeCamera.from_config(settings.camera),
-                                   sim_time=True, line_width=settings.camera.line_width_px,
+                                   sim_time=time_scale <= 0, line_width=settings.camera.line_width_px,
                                    always_render=always_render)
     loop = MissionLoop(settings=settings, scene=scene, esdf=esdf, vehicle=vehicle, planner=planner,
                        mode=0, grounding=grounding, query_planner=query_planner,
-                       instructions=sorted(instructions))
+                       instructions=sorted(instructions), recorder=recorder, clock=_clock(time_scale))
     try:
         result = loop.run()
     finally:
         vehicle.close()
+        recorder.close()
     summary = summarize(result, scene, esdf, settings)
     summary["modes"] = result.modes
     lat = [d["latency_s"] for d in result.decisions if d["outcome"] == "ok" and d["latency_s"] is not None]
     summary["selector_latency_s_mean"] = round(float(np.mean(lat)), 3) if lat else None
     summary["decisions"] = len(result.decisions)
     summary["final_mode"] = MODES[loop.mode].key
-    return Flight(result=result, summary=summary)
+    return Flight(result=result, summary=summary, record=recorder.path)
+
+
+def _clock(time_scale: float):
+    return WallClock(time_scale) if time_scale > 0 else SimClock()
 
 
 def summarize(result: FlightResult, scene: Scene, esdf: Esdf, settings: Settings) -> dict:

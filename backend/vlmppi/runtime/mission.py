@@ -19,6 +19,7 @@ from ..vehicle.base import Vehicle, VehicleState
 from ..world.esdf import Esdf
 from ..world.scene import Scene
 from .clock import SimClock
+from .recording import NullRecorder
 
 
 @dataclass
@@ -60,6 +61,7 @@ class MissionLoop:
     grounding: object | None = None  # a GroundingScheduler: language-conditioned flight
     query_planner: MppiEnsemble | None = None  # plans the candidates shown to the selector
     instructions: list = field(default_factory=list)  # [(t, text)] given to the selector at sim time t
+    recorder: object = field(default_factory=NullRecorder)  # the flight record (runtime/recording.py)
 
     def __post_init__(self):
         s = self.settings
@@ -142,6 +144,7 @@ class MissionLoop:
         g = self.grounding
         d = g.poll(st.t)
         if d is not None:
+            self.recorder.answer(d)
             if d.outcome == "ok":
                 if not self.locked:
                     self.set_mode(d.index, "selector", st.t)
@@ -172,7 +175,8 @@ class MissionLoop:
         image = None
         if (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):
             image = self.vehicle.render_fpv()
-        g.query(st.t, candidates, image, st.R, st.p, x_pred, self.mode)
+        d = g.query(st.t, candidates, image, st.R, st.p, x_pred, self.mode)
+        self.recorder.query(d, g.last_frame)
 
     # --- the loop -----------------------------------------------------------------------------------
 
@@ -182,13 +186,15 @@ class MissionLoop:
         if self.hold_point is None:
             self.hold_point, self._hold_yaw = st.p.copy(), st.yaw
         while self.instructions and self.instructions[0][0] <= st.t:
-            self.grounding.set_instruction(self.instructions.pop(0)[1])
+            text = self.grounding.set_instruction(self.instructions.pop(0)[1])
+            self.recorder.command(st.t, "instruction", {"text": text, "from": "script"}, True, "sent to the selector")
         if self.flight_state == "waiting" and self.grounding.instruction is None:
             self.resume()  # nothing to wait for: fly the default mode until an instruction comes
         if self.step_count % self.plan_every == 0:
             self.plan = self.planner.step(st.x, now_s=st.t)
             self.plan_t = st.t
             self.planner_ms.append(self.plan.compute_ms)
+            self.recorder.plan(st.t, self.plan, self.enabled, self.mode)
             if self.grounding is not None:
                 self._ground(st)
         if self.step_count % self.pid_every == 0:
@@ -196,6 +202,7 @@ class MissionLoop:
             self.vehicle.command(v_b, r)
             self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
             self._check_end(st)
+            self.recorder.telemetry(self.telemetry(st))
         self.vehicle.advance(self.slice_steps * self.dt_phys)
         self.step_count += self.slice_steps
         self.clock.pace(self.step_count * self.dt_phys)
@@ -213,15 +220,49 @@ class MissionLoop:
         elif st.t >= m.timeout_s:
             self.outcome = "timeout"
 
+    def telemetry(self, st: VehicleState) -> dict:
+        """What the loop knows at this instant: the flight record's telemetry and the core of the console's."""
+        g = self.grounding
+        selector = None
+        if g is not None:
+            last = g.decisions[-1] if g.decisions else None
+            status = ("holding" if g.holding else "querying" if g.pending else "idle" if last is None
+                      else "ok" if last.outcome == "ok" else "failing")
+            selector = {"status": status, "latency_estimate_s": round(g.latency_estimate_s, 3),
+                        "failures_in_row": g.failures_in_row}
+        return {
+            "t": round(st.t, 4), "flight_state": self.flight_state if self.outcome in (None, "landed") else self.outcome,
+            "hold_reason": self.hold_reason, "mode": MODES[self.mode].key, "mode_index": self.mode,
+            "mode_source": self.mode_source, "position": np.round(st.p, 4).tolist(),
+            "velocity": np.round(st.v, 4).tolist(), "yaw": round(st.yaw, 4),
+            "speed_mps": round(float(np.linalg.norm(st.v)), 4), "altitude_m": round(float(st.p[2]), 4),
+            "clearance_m": round(self.esdf.distance_at(st.p) - self.settings.vehicle.radius_m, 4),
+            "instruction": g.instruction if g is not None else None,
+            "planner_ms": round(self.planner_ms[-1], 3) if self.planner_ms else 0.0, "selector": selector,
+        }
+
+    def finish(self, if_unfinished: str = "aborted") -> FlightResult:
+        """The flight's result; closes the selector and the record. A flight stopped before it ended (reset,
+        console stopped) gets ``if_unfinished`` as its outcome."""
+        st = self.vehicle.state()
+        decisions = []
+        if self.grounding is not None:
+            self.grounding.close()
+            for d in self.grounding.decisions:  # answers that never came back are recorded as such
+                self.recorder.answer(d, st.t)
+            decisions = [d.as_dict() for d in self.grounding.decisions]
+        result = FlightResult(outcome=self.outcome or if_unfinished, track=self.track, planner_ms=self.planner_ms,
+                              contact=getattr(self.vehicle, "contact_geom", None), modes=self.timeline,
+                              decisions=decisions)
+        self.recorder.telemetry(self.telemetry(st))
+        self.recorder.close({"outcome": result.outcome, "time_s": round(st.t, 3),
+                             "modes": sorted({m["key"] for m in self.timeline}),
+                             "contact_with": result.contact}, t=st.t)
+        return result
+
     def run(self) -> FlightResult:
         while self.outcome is None:
             self.tick()
         st = self.vehicle.state()
         self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
-        decisions = []
-        if self.grounding is not None:
-            self.grounding.close()
-            decisions = [d.as_dict() for d in self.grounding.decisions]
-        return FlightResult(outcome=self.outcome, track=self.track, planner_ms=self.planner_ms,
-                            contact=getattr(self.vehicle, "contact_geom", None), modes=self.timeline,
-                            decisions=decisions)
+        return self.finish()

@@ -27,6 +27,8 @@ from ..world.scene import Scene, load_scene
 from .clock import WallClock
 from .flight import world_for
 from .mission import MissionLoop
+from .recording import open_recorder
+from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out
 
 log = logging.getLogger(__name__)
 
@@ -39,7 +41,7 @@ class CommandError(ValueError):
         self.status = status
 
 
-class MissionService:
+class MissionService(FrameSource):
     def __init__(self, settings: Settings, scene: str = "apartment", start: str | None = None,
                  goal: str | None = None, selector: str | None = None, time_scale: float = 1.0,
                  fpv_hz: float = 12.0):
@@ -51,15 +53,12 @@ class MissionService:
         self._cmds: queue.Queue = queue.Queue()
         self._snapshot: dict | None = None
         self._seq = 0
-        self._frame_id = 0
-        self._frame: bytes | None = None
-        self._frame_cond = threading.Condition()
+        self._init_frames()
         self._last_render = 0.0
-        self._watchers = 0
-        self._last_fpv_request = 0.0
         self._stop = threading.Event()
         self.active = False  # the loop is stepping (a mission was started and has not ended)
         self._instruction: str | None = None
+        self._early_commands: list[tuple] = []  # commands before the first start, for the record
         self._build(load_scene(scene, settings.world.scenes_dir, start=start, goal=goal))
         self.thread = threading.Thread(target=self._run, name="mission-loop", daemon=True)
 
@@ -70,8 +69,8 @@ class MissionService:
         esdf = world_for(scene, s)
         old = getattr(self, "loop", None)
         if old is not None:
+            old.finish(if_unfinished="reset")  # closes its selector and its flight record
             old.vehicle.close()
-            old.grounding.close()
         r = s.vehicle.radius_m
         vehicle = MujocoVehicle(scene, s, yaw=heading_to_goal(scene.mission))
         grounding = GroundingScheduler(s.grounding, self.selector, self.camera, sim_time=self.time_scale <= 0,
@@ -95,8 +94,8 @@ class MissionService:
     def stop(self) -> None:
         self._stop.set()
         self.thread.join(timeout=5)
+        self.loop.finish(if_unfinished="stopped")
         self.loop.vehicle.close()
-        self.loop.grounding.close()
 
     def _run(self) -> None:
         pid_every = self.loop.pid_every
@@ -113,6 +112,7 @@ class MissionService:
                     self._publish()
                 if loop.outcome is not None:
                     self.active = False
+                    loop.finish()  # the record is closed with the outcome now, not at the next reset
                     self._publish()
             else:
                 loop.clock.reanchor()  # pacing starts afresh when stepping resumes
@@ -144,9 +144,6 @@ class MissionService:
 
     # --- FPV ----------------------------------------------------------------------------------------
 
-    def fpv_wanted(self) -> bool:
-        return self._watchers > 0 or time.monotonic() - self._last_fpv_request < 2.0
-
     def _maybe_render(self) -> None:
         now = time.monotonic()
         if not self.fpv_wanted() or now < self._last_render + self.fpv_period:
@@ -165,93 +162,97 @@ class MissionService:
         overlay = fpv_overlay(image, cands, feas, st.R, st.p, self.camera, self.settings.camera.line_width_px,
                               highlight=loop.mode)
         jpeg = encode_jpeg(overlay, 80)
-        with self._frame_cond:
-            self._frame = jpeg
-            self._frame_id += 1
-            self._frame_cond.notify_all()
-
-    def latest_frame(self) -> tuple[int, bytes | None]:
-        self._last_fpv_request = time.monotonic()
-        return self._frame_id, self._frame
-
-    def wait_frame(self, after: int, timeout: float = 1.0) -> tuple[int, bytes | None]:
-        with self._frame_cond:
-            self._frame_cond.wait_for(lambda: self._frame_id > after, timeout=timeout)
-            return self._frame_id, self._frame
-
-    def watch(self, delta: int) -> None:
-        with self._frame_cond:
-            self._watchers = max(0, self._watchers + delta)
+        if self.active:
+            loop.recorder.fpv(st.t, jpeg)
+        self._put_frame(jpeg)
 
     # --- telemetry ----------------------------------------------------------------------------------
 
     def _publish(self) -> None:
         loop = self.loop
-        st = loop.vehicle.state()
-        g = loop.grounding
-        plan = loop.plan
-        candidates = []
-        if plan is not None:
-            for row, k in enumerate(plan.modes):
-                pts = plan.states[row, ::2, 0:3]
-                candidates.append({"index": k, "key": MODES[k].key, "colour": MODES[k].colour,
-                                   "feasible": bool(plan.feasible[row]), "enabled": loop.enabled[k],
-                                   "points": np.round(pts, 3).tolist()})
-        last = g.decisions[-1].as_dict() if g.decisions else None
-        if g.holding:
-            status = "holding"
-        elif g.pending:
-            status = "querying"
-        elif last is None:
-            status = "idle"
-        else:
-            status = "ok" if last["outcome"] == "ok" else "failing"
-        clearance = float(loop.esdf.query_np(st.p[None])[0]) - self.settings.vehicle.radius_m
-        flight_state = loop.flight_state if loop.outcome in (None, "landed") else loop.outcome
+        tel = loop.telemetry(loop.vehicle.state())
         if not self.active and loop.outcome is None:
-            flight_state = "idle"
+            tel["flight_state"] = "idle"
+        plan = loop.plan
+        g = loop.grounding
         self._seq += 1
-        self._snapshot = {
-            "seq": self._seq, "t": round(st.t, 3), "scene": self.scene.name, "flight_state": flight_state,
-            "hold_reason": loop.hold_reason, "mode": MODES[loop.mode].key, "mode_index": loop.mode,
-            "mode_source": loop.mode_source, "position": np.round(st.p, 4).tolist(),
-            "velocity": np.round(st.v, 4).tolist(), "yaw": round(st.yaw, 4),
-            "speed_mps": round(float(np.linalg.norm(st.v)), 4), "altitude_m": round(float(st.p[2]), 4),
-            "clearance_m": round(clearance, 4), "instruction": g.instruction,
-            "selector": {"name": self.selector.name, "reads_image": self.selector.reads_image, "status": status,
-                         "latency_estimate_s": round(g.latency_estimate_s, 3), "failures_in_row": g.failures_in_row,
-                         "last_decision": _decision_out(last)},
-            "candidates": candidates, "start": self.scene.mission.start.tolist(),
-            "goal": self.scene.mission.goal.tolist(), "fpv_frame": self._frame_id,
-            "planner_ms": round(loop.planner_ms[-1], 3) if loop.planner_ms else 0.0,
-        }
+        m = self.scene.mission
+        self._snapshot = console_snapshot(
+            self._seq, tel, self.scene.name, m.start, m.goal, self.selector.name, self.selector.reads_image,
+            g.decisions[-1].as_dict() if g.decisions else None,
+            [] if plan is None else candidates_out(plan.modes, plan.states, plan.feasible, loop.enabled),
+            self._frame_id)
 
     def snapshot(self) -> dict:
         return self._snapshot
 
     def decisions(self) -> list[dict]:
-        return [_decision_out(d.as_dict()) for d in list(self.loop.grounding.decisions)]
+        return [decision_out(d.as_dict()) for d in list(self.loop.grounding.decisions)]
 
     def trail(self) -> np.ndarray:
         tr = self.loop.track
         return np.array([s.p for s in tr[-2000:]]) if tr else np.zeros((0, 3))
 
+    # --- the flight record ----------------------------------------------------------------------------
+
+    def _open_record(self) -> None:
+        """A mission that starts flying gets its record; commands given before it (an instruction) go in."""
+        loop = self.loop
+        if not loop.recorder.dead:
+            return
+        loop.recorder = open_recorder(self.settings, self.scene, "serve",
+                                      {"selector": self.selector.name, "time_scale": self.time_scale})
+        for name, args, ok, message in self._early_commands:
+            loop.recorder.command(0.0, name, args, ok, message)
+        self._early_commands.clear()
+
+    def _note(self, name: str, args: dict, ok: bool, message: str) -> None:
+        loop = self.loop
+        if loop.recorder.dead and not self.active:
+            self._early_commands = (self._early_commands + [(name, args, ok, message)])[-100:]
+        else:
+            loop.recorder.command(loop.vehicle.state().t, name, args, ok, message)
+
+    def _recorded(self, name: str, args: dict, fn, check=None):
+        """Run command ``fn`` on the loop thread and put it in the flight record, refused or not.
+        ``check`` validates first, off the loop thread; what it returns is passed to ``fn``."""
+        if check is not None:
+            try:
+                checked = check()
+            except Exception as e:
+                why = str(e)
+                self.call(lambda: self._note(name, args, False, why))
+                raise
+        else:
+            checked = None
+
+        def body():
+            try:
+                res = fn() if check is None else fn(checked)
+            except Exception as e:
+                self._note(name, args, False, str(e))
+                raise
+            self._note(name, args, True, "" if res is None else str(res))
+            return res
+        return self.call(body)
+
     # --- commands (API threads) ---------------------------------------------------------------------
 
     def start_mission(self, scene: str | None = None, start=None, goal=None) -> str:
-        new = None
-        if scene is not None or start is not None or goal is not None:
+        def check():
+            if scene is None and start is None and goal is None:
+                return None
             # validated here, before anything changes: an unknown scene or a start in an obstacle is a 4xx
             m = self.scene.mission
-            if scene is None:  # the current scene with a new start or goal: keep the other one
-                start = m.start if start is None else start
-                goal = m.goal if goal is None else goal
-            st = None if start is None else ",".join(map(str, start))
-            gl = None if goal is None else ",".join(map(str, goal))
+            s0 = m.start if start is None and scene is None else start  # a new start or goal keeps the other
+            g0 = m.goal if goal is None and scene is None else goal
+            st = None if s0 is None else ",".join(map(str, s0))
+            gl = None if g0 is None else ",".join(map(str, g0))
             new = load_scene(scene or self.scene.name, self.settings.world.scenes_dir, start=st, goal=gl)
             world_for(new, self.settings)
+            return new
 
-        def fn():
+        def fn(new):
             if self.active:
                 raise CommandError("a mission is already flying: hold, land or reset it first")
             if new is not None:
@@ -259,15 +260,17 @@ class MissionService:
             elif self.loop.outcome is not None:
                 self._build(self.scene)  # the last mission ended: fly it again from the start
             self.active = True  # with no instruction yet the loop flies the default mode at once
+            self._open_record()
             return "waiting" if self.loop.grounding.instruction else "flying"
-        return self.call(fn)
+        args = {k: v for k, v in (("scene", scene), ("start", start), ("goal", goal)) if v is not None}
+        return self._recorded("start", {k: list(v) if isinstance(v, tuple) else v for k, v in args.items()}, fn, check)
 
     def hold(self) -> str:
         def fn():
             self._require_flying()
             self.loop.hold(self.loop.vehicle.state(), "operator hold", kind="operator")
             return self.loop.flight_state
-        return self.call(fn)
+        return self._recorded("hold", {}, fn)
 
     def resume(self) -> str:
         def fn():
@@ -276,52 +279,57 @@ class MissionService:
                 raise CommandError(f"nothing to resume: the drone is {self.loop.flight_state}")
             self.loop.resume()
             return self.loop.flight_state
-        return self.call(fn)
+        return self._recorded("resume", {}, fn)
 
     def land(self) -> str:
         def fn():
             self._require_flying()
             self.loop.land(self.loop.vehicle.state())
             return self.loop.flight_state
-        return self.call(fn)
+        return self._recorded("land", {}, fn)
 
     def reset(self) -> str:
         def fn():
+            self._note("reset", {}, True, "reset to the start")  # into the record of the flight it ends
             self._build(self.scene)
             return "idle"
         return self.call(fn)
 
     def command(self, text: str) -> str:
-        text = check_instruction(text, self.settings.grounding.instruction_max_chars)  # InstructionError -> 422
+        def check():
+            return check_instruction(text, self.settings.grounding.instruction_max_chars)  # InstructionError -> 422
 
-        def fn():
+        def fn(text):
             self._instruction = text
             self.loop.grounding.set_instruction(text)
             if self.loop.locked:
                 return "instruction stored; a mode is locked, so the selector's choice waits for Auto"
             return "instruction sent to the selector"
-        return self.call(fn)
+        return self._recorded("instruction", {"text": str(text)[:500]}, fn, check)
 
     def lock_mode(self, mode) -> str | None:
-        index = None if mode is None else resolve_mode(mode).index  # ValueError -> 422
+        def check():
+            return None if mode is None else resolve_mode(mode).index  # ValueError -> 422
 
-        def fn():
+        def fn(index):
             self.loop.lock(index, self.loop.vehicle.state().t)
             return None if index is None else MODES[index].key
-        return self.call(fn)
+        return self._recorded("lock" if mode is not None else "auto", {"mode": mode}, fn, check)
 
     def patch_mode(self, key: str, enabled: bool | None, params: dict | None) -> dict:
         mode = resolve_mode(key)
         current = getattr(self.settings.modes, mode.key)
-        new = None
-        if params:
+
+        def check():
+            if not params:
+                return None
             unknown = sorted(set(params) - set(type(current).model_fields))
             if unknown:
                 raise CommandError(f"unknown parameter(s) for {mode.key}: {', '.join(unknown)}; "
                                    f"known: {', '.join(type(current).model_fields)}", 422)
-            new = type(current).model_validate({**current.model_dump(), **params})  # ranges -> ValidationError
+            return type(current).model_validate({**current.model_dump(), **params})  # ranges -> ValidationError
 
-        def fn():
+        def fn(new):
             loop = self.loop
             if enabled is not None:
                 if not enabled and sum(loop.enabled) == 1 and loop.enabled[mode.index]:
@@ -333,7 +341,7 @@ class MissionService:
                 loop.planner.refresh_mode_params()
                 loop.query_planner.refresh_mode_params()
             return self.mode_info(mode.index)
-        return self.call(fn)
+        return self._recorded("patch_mode", {"mode": mode.key, "enabled": enabled, "params": params}, fn, check)
 
     def mode_info(self, index: int) -> dict:
         m = MODES[index]
@@ -346,9 +354,3 @@ class MissionService:
         if not self.active:
             raise CommandError(f"no mission is flying (state: {self.snapshot()['flight_state']}); start one first")
 
-
-def _decision_out(d: dict | None) -> dict | None:
-    if d is None:
-        return None
-    return {k: d.get(k) for k in ("t_query", "t_applied", "instruction", "selector", "outcome", "index", "key",
-                                  "reason", "latency_s")}

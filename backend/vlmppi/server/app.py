@@ -21,7 +21,7 @@ from ..modes import MODES
 from ..runtime.service import CommandError, MissionService
 from ..world.scene import SceneError, list_scenes, load_scene
 from .models import (Ack, CommandRequest, DecisionOut, ErrorOut, Health, ModeInfo, ModePatch, ModeRequest,
-                     SceneInfo, StartRequest, Telemetry)
+                     ReplayControl, ReplayState, SceneInfo, StartRequest, Telemetry)
 
 log = logging.getLogger(__name__)
 FRONTEND = REPO_ROOT / "frontend"
@@ -45,6 +45,7 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
     app = FastAPI(title="vlmppi operator console", version=__version__,
                   description="Language-conditioned drone navigation: mission control, telemetry, FPV overlay.")
     app.state.service = service
+    replay = hasattr(service, "replay_state")
 
     # --- errors: one clear message, 4xx --------------------------------------------------------------
 
@@ -102,7 +103,8 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
         snap = service.snapshot()
         return Health(version=__version__, scene=service.scene.name, selector=service.selector.name,
                       flight_state=snap["flight_state"], time_scale=service.time_scale,
-                      control_requires_token=need_token)
+                      control_requires_token=need_token, replay=replay,
+                      record=None if replay or service.loop.recorder.dead else str(service.loop.recorder.path))
 
     @app.get("/api/modes", response_model=list[ModeInfo])
     def modes():
@@ -142,13 +144,17 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
             service.watch(+1)
             last = 0
             try:
+                # each part ends with the next boundary at once, and a still image (a paused replay, a hold
+                # with no viewer change) is sent again every second: a browser shows a part only once more
+                # data follows it, and a proxy keeps a stream open only while bytes flow
+                yield b"--frame\r\n"
                 while not await request.is_disconnected():
                     fid, frame = await asyncio.to_thread(service.wait_frame, last, 1.0)
-                    if frame is None or fid == last:
+                    if frame is None:
                         continue
                     last = fid
-                    yield (b"--frame\r\nContent-Type: image/jpeg\r\nContent-Length: " + str(len(frame)).encode()
-                           + b"\r\nX-Frame-Id: " + str(fid).encode() + b"\r\n\r\n" + frame + b"\r\n")
+                    yield (b"Content-Type: image/jpeg\r\nContent-Length: " + str(len(frame)).encode()
+                           + b"\r\nX-Frame-Id: " + str(fid).encode() + b"\r\n\r\n" + frame + b"\r\n--frame\r\n")
             finally:
                 service.watch(-1)
         return StreamingResponse(frames(), media_type="multipart/x-mixed-replace; boundary=frame",
@@ -211,12 +217,29 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
             fail(404, f"unknown mode {key!r}; modes: {', '.join(m.key for m in MODES)}")
         return run(service.patch_mode, key, req.enabled, req.params)
 
+    # --- replay: the timeline (reading a record needs no token: it moves nothing) --------------------------
+
+    def need_replay():
+        if not replay:
+            fail(404, "the console is flying live, not replaying a record (start it with `vlmppi replay FILE`)")
+
+    @app.get("/api/replay", response_model=ReplayState, responses=ERRORS)
+    def replay_get():
+        need_replay()
+        return service.replay_state()
+
+    @app.post("/api/replay", response_model=ReplayState, responses=ERRORS)
+    def replay_post(req: ReplayControl):
+        need_replay()
+        return run(service.replay_control, req.action, req.t, req.speed)
+
     # --- the page ----------------------------------------------------------------------------------------
 
     @app.get("/api/console-config", include_in_schema=False)
     def console_config(request: Request):
         host = request.url.hostname or "127.0.0.1"
-        return {"viser_url": f"http://{host}:{viser_port}" if viser_port else None, "control_requires_token": need_token}
+        return {"viser_url": f"http://{host}:{viser_port}" if viser_port else None, "control_requires_token": need_token,
+                "replay": replay}
 
     @app.get("/", include_in_schema=False)
     def index():

@@ -18,6 +18,8 @@ class Health(BaseModel):
     flight_state: FlightState
     time_scale: float
     control_requires_token: bool
+    replay: bool = Field(False, description="the console replays a recorded flight; control calls are refused")
+    record: str | None = Field(None, description="the MCAP file the current flight is recorded to")
 
 
 class ModeInfo(BaseModel):
@@ -68,6 +70,23 @@ class SelectorStatus(BaseModel):
     last_decision: DecisionOut | None
 
 
+class ReplayState(BaseModel):
+    """Where a replay is on its record's timeline (vlmppi replay)."""
+    file: str
+    duration_s: float
+    t: float = Field(description="the record time shown, seconds")
+    playing: bool
+    speed: float = Field(description="replay speed x real time")
+    complete: bool = Field(description="false for a record cut short (the process was killed)")
+
+
+class ReplayControl(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    action: Literal["play", "pause", "seek"]
+    t: float | None = Field(None, ge=0, description="seek: the record time to show, seconds")
+    speed: float | None = Field(None, gt=0, le=64, description="replay speed x real time")
+
+
 class Telemetry(BaseModel):
     """One snapshot of the mission: what /api/state returns and /ws/telemetry streams."""
     seq: int
@@ -91,6 +110,7 @@ class Telemetry(BaseModel):
     goal: Vec3
     fpv_frame: int = Field(description="id of the latest FPV frame, 0 when none was rendered")
     planner_ms: float
+    replay: ReplayState | None = Field(None, description="present when the console replays a record")
 
 
 class StartRequest(BaseModel):
@@ -130,7 +150,8 @@ class ErrorOut(BaseModel):
 
 MESSAGES = {"Telemetry": Telemetry, "Health": Health, "ModeInfo": ModeInfo, "SceneInfo": SceneInfo,
             "DecisionOut": DecisionOut, "StartRequest": StartRequest, "CommandRequest": CommandRequest,
-            "ModeRequest": ModeRequest, "ModePatch": ModePatch, "Ack": Ack, "ErrorOut": ErrorOut}
+            "ModeRequest": ModeRequest, "ModePatch": ModePatch, "Ack": Ack, "ErrorOut": ErrorOut,
+            "ReplayState": ReplayState, "ReplayControl": ReplayControl}
 
 
 def api_schema() -> dict:
