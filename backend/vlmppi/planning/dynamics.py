@@ -20,11 +20,14 @@ def rollout(x0: torch.Tensor, u: torch.Tensor, dt: float) -> tuple[torch.Tensor,
     extra = (1,) * (u.dim() - 1)
     p0 = x0[0:3].view(3, *extra)
     v0 = x0[3:6].view(3, *extra)
-    a = u[0:3]
-    v = v0 + torch.cumsum(a, dim=-1) * dt
-    v_prev = torch.cat([v0.expand(*v.shape[:-1], 1), v[..., :-1]], dim=-1)
-    p = p0 + torch.cumsum(v_prev * dt + (0.5 * dt * dt) * a, dim=-1)
-    yaw = x0[6] + torch.cumsum(u[3], dim=-1) * dt
+    # S_t = u_1 + ... + u_t: velocity and yaw are x0 + dt S_t. Over step t the drone moves
+    # dt v_(t-1) + dt^2/2 a_t = dt v0 + dt^2 (S_t - a_t / 2), so p_t = p0 + t dt v0 + dt^2 sum_(s<=t) (S_s - a_s / 2).
+    S = torch.cumsum(u, dim=-1)
+    v = torch.add(v0, S[0:3], alpha=dt)
+    yaw = torch.add(x0[6], S[3], alpha=dt)
+    t = torch.arange(1, u.shape[-1] + 1, dtype=u.dtype, device=u.device) * dt
+    p = torch.cumsum(torch.add(S[0:3], u[0:3], alpha=-0.5), dim=-1)
+    p = torch.add(torch.addcmul(p0, v0, t), p, alpha=dt * dt)
     return p, v, yaw
 
 
