@@ -142,3 +142,34 @@ def test_optimal_trajectory_path_matches_the_batched_one(settings, apartment, ap
     hit = costs.collisions(d, ens._d0, ens._step_lengths(x0, p)[:, 0], ens.radius).any(-1).numpy()
     assert np.array_equal(res.feasible, (res.min_gap >= 0) & ~hit)
     assert np.allclose(res.states[:, 0], x)
+
+
+@pytest.mark.parametrize("order", [[0, 1, 2, 3, 4, 5], [5, 3, 1, 4, 0, 2], [2], [4, 0]])
+def test_batched_guide_equals_each_modes_own_function(settings, order):
+    """guides.EnsembleGuide, all modes in one pass, against costs.guide_cost + guide_offset row by row."""
+    from vlmppi.modes import MODES
+    from vlmppi.planning.guides import EnsembleGuide
+    K, N, H, dt = len(order), 16, 32, 0.1
+    g = torch.Generator().manual_seed(3)
+    m = costs.MissionTensors(start=(0.0, 0.0, 1.0), goal=(6.0, 2.0, 1.5), n_long=(0.948683, 0.316228, 0.0),
+                             n_lat=(-0.316228, 0.948683, 0.0))
+    p = torch.randn(3, K, N, H, generator=g) * 2.0 + torch.tensor([3.0, 1.0, 1.5]).view(3, 1, 1, 1)
+    v = torch.randn(3, K, N, H, generator=g)
+    d = torch.rand(K, N, H, generator=g) * 1.5 - 0.2
+    to_goal = torch.tensor(m.goal).view(3, 1, 1, 1) - p
+    dist = (to_goal * to_goal).sum(0).sqrt()
+    dist_h = to_goal[0:2].pow(2).sum(0).sqrt()
+    t = torch.arange(1, H + 1) * dt
+    r = costs.RolloutBatch(p=p, v=v, yaw=torch.zeros(K, N, H), d=d, gap=d - 0.16, e_lat=costs.lateral_offset(p, m),
+                           speed=(v * v).sum(0).sqrt(), v_long=v[0] * m.n_long[0] + v[1] * m.n_long[1],
+                           dist_goal=dist, fade=torch.ones(K, N, H), t=t, m=m)
+    keys = [MODES[i].key for i in order]
+    params = [getattr(settings.modes, key) for key in keys]
+    z_now, z_goal = 1.2, m.goal[2]
+    expected = torch.stack([costs.guide_cost(key, mc, r.row(k), z_now, z_goal, dist_h[k], H * dt)
+                            + costs.guide_offset(key, mc, mc.v_max_mps, t)
+                            for k, (key, mc) in enumerate(zip(keys, params))])
+    fused = EnsembleGuide(keys, params, [mc.v_max_mps for mc in params], t, H * dt, m)
+    assert torch.allclose(fused(r, z_now, z_goal, dist_h), expected, rtol=1e-5, atol=1e-4)
+    r.to_goal = to_goal  # the ensemble hands over goal - p; the same result
+    assert torch.allclose(fused(r, z_now, z_goal, dist_h), expected, rtol=1e-5, atol=1e-4)

@@ -35,6 +35,7 @@ class RolloutBatch:
     # needed by one or two modes only: given, or computed on a mode's rows when read there (needs m)
     e_axis_sq: torch.Tensor | None = None  # (..., H) squared distance from the start-goal line
     v_goal: torch.Tensor | None = None  # (..., H) v . g / |g|, g = goal - p
+    to_goal: torch.Tensor | None = None  # (3, ..., H) g = goal - p, when the caller has it
     m: "MissionTensors | None" = None
 
     def row(self, k: int) -> "RolloutRow":
@@ -54,8 +55,10 @@ class RolloutRow:
         if x is None and name == "e_axis_sq":
             x = axis_deviation_sq(self.p, self.e_lat, self._batch.m)
         elif x is None and name == "v_goal":
-            x = goal_speed(self.p, self.v, self.dist_goal, self._batch.m)
-        elif name in ("p", "v"):
+            x = goal_speed(self.p, self.v, self.dist_goal, self._batch.m, self.to_goal)
+        elif x is None:
+            pass
+        elif name in ("p", "v", "to_goal"):
             x = x[:, self._k]
         elif name not in ("t", "m"):
             x = x[self._k]
@@ -89,9 +92,13 @@ def axis_deviation_sq(p: torch.Tensor, e_lat: torch.Tensor, m: MissionTensors) -
     return e_lat * e_lat + dz * dz
 
 
-def goal_speed(p: torch.Tensor, v: torch.Tensor, dist_goal: torch.Tensor, m: MissionTensors) -> torch.Tensor:
-    """v . g / |g| with g = goal - p: the speed towards the goal."""
-    vg = v[0] * (m.goal[0] - p[0]) + v[1] * (m.goal[1] - p[1]) + v[2] * (m.goal[2] - p[2])
+def goal_speed(p: torch.Tensor, v: torch.Tensor, dist_goal: torch.Tensor, m: MissionTensors,
+               to_goal: torch.Tensor | None = None) -> torch.Tensor:
+    """v . g / |g| with g = goal - p (given as to_goal, or computed): the speed towards the goal."""
+    if to_goal is None:
+        vg = v[0] * (m.goal[0] - p[0]) + v[1] * (m.goal[1] - p[1]) + v[2] * (m.goal[2] - p[2])
+    else:
+        vg = (v * to_goal).sum(0)
     return vg / dist_goal.clamp(min=1e-6)
 
 
@@ -104,15 +111,17 @@ def nav_cost(r: RolloutBatch, w_goal: float, w_terminal: float, w_speed: float, 
 
     v_max broadcasts against (..., H) (one limit per mode); yaw_goal is the heading of the goal.
     """
-    over = torch.clamp(r.speed - v_max, min=0.0)
-    cost = w_goal * r.dist_goal + w_speed * over * over + w_yaw * (1.0 - torch.cos(r.yaw - yaw_goal))
+    over = (r.speed - v_max).clamp_(min=0.0)
+    cost = torch.mul(r.dist_goal, w_goal)
+    cost.addcmul_(over, over, value=w_speed)
+    cost.add_(torch.cos(r.yaw - yaw_goal).sub_(1.0), alpha=-w_yaw)  # + w_yaw (1 - cos)
     if w_arrive:
-        cost += (w_arrive * (1.0 - r.fade)) * r.speed * r.speed
-    cost[..., -1] += w_terminal * r.dist_goal[..., -1]
+        cost.addcmul_(r.speed * r.speed, 1.0 - r.fade, value=w_arrive)
+    cost[..., -1].add_(r.dist_goal[..., -1], alpha=w_terminal)
     return cost
 
 
-def collisions(d: torch.Tensor, d0: torch.Tensor, step_len: torch.Tensor, radius: float) -> torch.Tensor:
+def collisions(d: torch.Tensor, d0: torch.Tensor | float, step_len: torch.Tensor, radius: float) -> torch.Tensor:
     """Bool (..., H): the state at step t, or the segment that led to it, is in collision.
 
     A state collides when the drone's radius reaches into an obstacle (d < r). A segment from a to b
@@ -120,8 +129,8 @@ def collisions(d: torch.Tensor, d0: torch.Tensor, step_len: torch.Tensor, radius
     d(a), d(b) cover it (d(a) + d(b) >= |b - a|), so a segment they do not cover counts as a crossing.
     Once crashed, a rollout stays crashed: the flag is carried to the end of the horizon, so no cheap
     path lies through an obstacle."""
-    d_prev = torch.cat([d0.expand(*d.shape[:-1], 1), d[..., :-1]], dim=-1)
-    hit = (d < radius) | (d_prev + d < step_len)
+    d_prev = torch.nn.functional.pad(d[..., :-1], (1, 0), value=float(d0))
+    hit = (d_prev + d < step_len).logical_or_(d < radius)
     return torch.cummax(hit.to(torch.uint8), dim=-1).values.bool()
 
 
@@ -129,13 +138,13 @@ def collision_cost(r: RolloutBatch, hit: torch.Tensor, hit_cost: float, eps_nom:
                    w_margin) -> torch.Tensor:
     """J_coll: a hard penalty for every step at or after a collision (see ``collisions``), plus the
     nominal margin (eps_nom - gap)_+^2, weighted per mode (zero for a mode that brings its own)."""
-    short = torch.clamp(eps_nom - r.gap, min=0.0)
-    return hit * hit_cost + w_margin * short * short
+    short = (eps_nom - r.gap).clamp_(min=0.0)
+    return (hit * hit_cost).addcmul_(w_margin * short, short)
 
 
 def control_cost(u: torch.Tensor, inv_sigma2: torch.Tensor, w_ctrl: float) -> torch.Tensor:
     """1/2 u^T Sigma^-1 u per step (eq. 2), scaled by w_ctrl; u is (4, ..., H), inv_sigma2 (4, 1, ...)."""
-    return (0.5 * w_ctrl) * (u * u * inv_sigma2).sum(0)
+    return (u * u * (inv_sigma2 * (0.5 * w_ctrl))).sum(0)
 
 
 # --- guide costs, eq. 6-10 -------------------------------------------------------------------------
@@ -170,17 +179,42 @@ def high_fly_reference(z_now: float, z_cruise: float, z_goal: float, dist_goal_h
     return z_now + (z_target - z_now) * ramp
 
 
+def high_fly_weights(t: torch.Tensor, alpha0: float, alpha_decay: float, eta_max: float,
+                     horizon_s: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """alpha(t) and eta(t) of eq. 9 over the horizon's times t (H,)."""
+    return alpha0 * alpha_decay ** (t / t[0]), eta_max * t / horizon_s
+
+
 def guide_cost_high_fly(r: RolloutBatch, z_ref: torch.Tensor, w_z: float, alpha0: float, alpha_decay: float,
                         eta_max: float, horizon_s: float) -> torch.Tensor:
     """Eq. 9: w_z (z - z_ref(t))^2 - alpha(t) v_long + eta(t) ||v||.
 
     alpha(t) = alpha0 * alpha_decay^(t/dt) decays over the horizon; eta(t) = eta_max * t / T grows.
     """
-    steps = r.t / r.t[0]
-    alpha = alpha0 * alpha_decay ** steps
-    eta = eta_max * r.t / horizon_s
+    alpha, eta = high_fly_weights(r.t, alpha0, alpha_decay, eta_max, horizon_s)
     dz = r.p[2] - z_ref
     return w_z * dz * dz - alpha * r.v_long + eta * r.speed
+
+
+def guide_cost(key: str, params, r: RolloutBatch, z_now: float, z_goal: float, dist_goal_h: torch.Tensor,
+               horizon_s: float) -> torch.Tensor:
+    """J_guide of mode ``key`` with its parameters on a batch of its own rows (eq. 6-10, before the lift
+    of ``guide_offset``); z_now is the drone's altitude, dist_goal_h the horizontal distance to the goal."""
+    if key == "shortest":
+        return guide_cost_shortest(r, params.w_lat, params.alpha_fwd)
+    if key == "safe_center":
+        return guide_cost_safe_center(r, params.w_cen, params.w_clr, params.d_max_m)
+    if key in ("left_hug", "right_hug"):
+        side = 1.0 if key == "left_hug" else -1.0
+        return guide_cost_hug(r, side, params.w_trk, params.w_barr, params.delta_ref_m)
+    if key == "high_fly":
+        z_ref = high_fly_reference(z_now, params.z_ref_m, z_goal, dist_goal_h, r.t, params.z_ramp_s,
+                                   params.descend_radius_m)
+        return guide_cost_high_fly(r, z_ref, params.w_z, params.alpha0, params.alpha_decay, params.eta_max,
+                                   horizon_s)
+    if key == "aggressive":
+        return guide_cost_aggressive(r, params.beta, params.w_soft, params.eps_loose_m)
+    raise KeyError(key)
 
 
 def guide_offset(key: str, params, v_max: float, t: torch.Tensor) -> torch.Tensor | float:

@@ -21,6 +21,7 @@ from ..world.esdf import Esdf
 from ..world.scene import Mission
 from . import costs
 from .dynamics import rollout
+from .guides import EnsembleGuide
 from .memory import tune_allocator
 
 tune_allocator()
@@ -65,6 +66,14 @@ class MppiEnsemble:
         tup = lambda a: tuple(float(x) for x in a)  # noqa: E731
         self.m = costs.MissionTensors(start=tup(mission.start), goal=tup(mission.goal),
                                       n_long=tup(mission.n_long), n_lat=tup(mission.n_lat))
+        self._goal = torch.tensor(self.m.goal, dtype=f32, device=dev).view(3, 1, 1, 1)
+        # costs.lateral_offset and v . n_long as one matrix product each over the flattened batch
+        n_lat, n_long = np.array([*self.m.n_lat[:2], 0.0]), np.array([*self.m.n_long[:2], 0.0])
+        self._n_lat = torch.tensor(n_lat[None], dtype=f32, device=dev)
+        lat0 = -float(n_lat @ np.asarray(mission.start, dtype=np.float64))
+        self._lat0 = torch.tensor([[lat0]], dtype=f32, device=dev)
+        self._n_long = torch.tensor(n_long[None], dtype=f32, device=dev)
+        self._z_goal = float(mission.goal[2])
         self.sigma = torch.tensor(cfg.sigma, dtype=f32, device=dev).view(4, 1, 1, 1)
         self.inv_sigma2 = 1.0 / self.sigma ** 2
         lim = [cfg.a_max_mps2] * 3 + [cfg.yaw_rate_max_rps]
@@ -76,6 +85,7 @@ class MppiEnsemble:
         self.U = torch.zeros(4, self.K, self.H, dtype=f32, device=dev)  # learned on top of the bias
         self.yaw_goal = float(math.atan2(mission.n_long[1], mission.n_long[0]))
         self._last_time: float | None = None
+        self._shift_s: float | None = None
         self.refresh_mode_params()
 
     # --- parameters --------------------------------------------------------------------------------
@@ -100,49 +110,51 @@ class MppiEnsemble:
             bias_w.append([a[0], a[1], a[2], br])
         decay = self.cfg.bias_gamma ** torch.arange(self.H, dtype=f32, device=dev)
         self.bias = torch.tensor(bias_w, dtype=f32, device=dev).T[:, :, None] * decay  # (4, K, H)
-        self._offsets = {i: costs.guide_offset(MODES[i].key, self.mode_cfg(i), self.mode_cfg(i).v_max_mps, self.t)
-                         for i in self.modes}
+        self.guide = EnsembleGuide([MODES[i].key for i in self.modes], mcs, [mc.v_max_mps for mc in mcs], self.t,
+                                   self.H * self.dt, self.m)
 
     # --- one iteration -----------------------------------------------------------------------------
 
     def shift(self, elapsed_s: float) -> None:
         """Warm start: advance every nominal sequence by elapsed_s (linear interpolation); what the
         old sequence does not cover starts at zero (no acceleration beyond the bias)."""
-        s = elapsed_s / self.dt
+        s = round(elapsed_s / self.dt, 9)  # time stamps carry float noise; keeps the matrix below cached
         if s <= 0:
             return
-        U = torch.cat([self.U, torch.zeros_like(self.U[..., :1])], dim=-1)  # index H = zero
-        idx = torch.arange(self.H, dtype=torch.float32, device=self.device) + s
-        i0 = torch.clamp(idx.floor().long(), max=self.H)
-        i1 = torch.clamp(i0 + 1, max=self.H)
-        f = idx - idx.floor()
-        self.U = U[..., i0] * (1 - f) + U[..., i1] * f
+        if self._shift_s != s:  # U_new[..., j] = (1 - f) U[..., i] + f U[..., i + 1] at i + f = j + s, as U @ M
+            j = np.arange(self.H)
+            i = np.floor(j + s).astype(np.int64)
+            f = (j + s) - i
+            M = np.zeros((self.H + 2, self.H))  # rows H and beyond: past the old sequence, zero
+            M[np.minimum(i, self.H), j] += 1.0 - f
+            M[np.minimum(i + 1, self.H + 1), j] += f
+            self._shift_s = s
+            self._shift_M = torch.tensor(M[:self.H], dtype=torch.float32, device=self.device)
+        self.U = self.U @ self._shift_M
 
     def reset(self) -> None:
         self.U.zero_()
         self._last_time = None
 
-    def _score(self, x0: torch.Tensor, u: torch.Tensor) -> torch.Tensor:
-        """Cost (K, S) of control sequences u (4, K, S, H) from state x0 (7,)."""
+    def _score(self, x0: torch.Tensor, u: torch.Tensor, z_now: float) -> torch.Tensor:
+        """Cost (K, S) of control sequences u (4, K, S, H) from state x0 (7,) at altitude z_now."""
         p, v, yaw = rollout(x0, u, self.dt)
-        m, nav, col = self.m, self.cfg.nav, self.cfg.collision
+        nav, col = self.cfg.nav, self.cfg.collision
         d = self.esdf.query_planar(p)
-        gx, gy, gz = m.goal[0] - p[0], m.goal[1] - p[1], m.goal[2] - p[2]
-        dist_h = (gx * gx + gy * gy).sqrt()
-        dist = (dist_h * dist_h + gz * gz).sqrt()
-        e_lat = costs.lateral_offset(p, m)
+        g = self._goal - p
+        dist_h = torch.hypot(g[0], g[1])
+        dist = torch.hypot(dist_h, g[2])
         r = costs.RolloutBatch(
-            p=p, v=v, yaw=yaw, d=d, gap=d - self.radius, e_lat=e_lat,
-            speed=(v * v).sum(0).sqrt(), v_long=v[0] * m.n_long[0] + v[1] * m.n_long[1], dist_goal=dist,
-            fade=torch.clamp(dist_h * (1.0 / nav.slow_radius_m), max=1.0), t=self.t, m=m)
+            p=p, v=v, yaw=yaw, d=d, gap=d - self.radius,
+            e_lat=torch.addmm(self._lat0, self._n_lat, p.view(3, -1)).view(d.shape),
+            speed=(v * v).sum(0).sqrt_(), v_long=torch.mm(self._n_long, v.view(3, -1)).view(d.shape), dist_goal=dist,
+            fade=(dist_h * (1.0 / nav.slow_radius_m)).clamp_(max=1.0), t=self.t, to_goal=g, m=self.m)
         J = costs.nav_cost(r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal,
                            nav.w_arrive)
         hit = costs.collisions(d, self._d0, self._step_lengths(x0, p), self.radius)
         J += costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, self.w_margin)
         J += costs.control_cost(u, self.inv_sigma2, nav.w_ctrl)
-        guides = torch.stack([self._guide(mode, r.row(k), float(x0[2]), dist_h[k])
-                              for k, mode in enumerate(self.modes)])
-        J.addcmul_(r.fade, guides, value=self.cfg.guide_weight)
+        J.addcmul_(r.fade, self.guide(r, z_now, self._z_goal, dist_h), value=self.cfg.guide_weight)
         return J.sum(-1)
 
     def _optimal(self, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -176,29 +188,6 @@ class MppiEnsemble:
         dp = p - prev
         return (dp * dp).sum(0).sqrt_()
 
-    def _guide(self, mode: int, rk: costs.RolloutBatch, z_now: float, dist_goal_h: torch.Tensor) -> torch.Tensor:
-        """J_guide of one mode on its own rows of the batch."""
-        mc = self.mode_cfg(mode)
-        key = MODES[mode].key
-        return self._guide_raw(key, mc, rk, z_now, dist_goal_h) + self._offsets[mode]
-
-    def _guide_raw(self, key: str, mc, rk: costs.RolloutBatch, z_now: float, dist_goal_h: torch.Tensor):
-        if key == "shortest":
-            return costs.guide_cost_shortest(rk, mc.w_lat, mc.alpha_fwd)
-        if key == "safe_center":
-            return costs.guide_cost_safe_center(rk, mc.w_cen, mc.w_clr, mc.d_max_m)
-        if key in ("left_hug", "right_hug"):
-            side = 1.0 if key == "left_hug" else -1.0
-            return costs.guide_cost_hug(rk, side, mc.w_trk, mc.w_barr, mc.delta_ref_m)
-        if key == "high_fly":
-            z_ref = costs.high_fly_reference(z_now, mc.z_ref_m, float(self.mission.goal[2]), dist_goal_h,
-                                             self.t, mc.z_ramp_s, mc.descend_radius_m)
-            return costs.guide_cost_high_fly(rk, z_ref, mc.w_z, mc.alpha0, mc.alpha_decay, mc.eta_max,
-                                             self.H * self.dt)
-        if key == "aggressive":
-            return costs.guide_cost_aggressive(rk, mc.beta, mc.w_soft, mc.eps_loose_m)
-        raise KeyError(key)
-
     @torch.inference_mode()
     def step(self, state: np.ndarray, now_s: float | None = None) -> PlanResult:
         """One MPPI iteration for every mode from ``state`` = [p, v, yaw] at time ``now_s``."""
@@ -210,18 +199,18 @@ class MppiEnsemble:
             self._last_time = now_s
         dev = self.device
         x0 = torch.as_tensor(np.asarray(state, dtype=np.float32), device=dev)
-        self._d0 = torch.tensor(self.esdf.distance_at(state[0:3]), dtype=torch.float32, device=dev)
-        eps = torch.randn(4, self.K, self.N, self.H, generator=self.gen, device=dev) * self.sigma
-        eps[:, :, 0] = 0.0  # sample 0 of each mode is its current mean
+        self._d0 = self.esdf.distance_at(state[0:3])
+        eps = torch.randn(4, self.K, self.N, self.H, generator=self.gen, device=dev)
         # eq. 11: samples ~ N(U + gamma^t mu_bias, Sigma); U is what MPPI learns on top of the bias
         mean = (self.U + self.bias)[:, :, None]
+        u = torch.addcmul(mean, eps, self.sigma)
+        u[:, :, 0] = mean[:, :, 0]  # sample 0 of each mode is its current mean
         # minimum/maximum, not clamp: clamp with tensor bounds is 5x slower on CPU here (82 us vs 15 us)
-        u = torch.minimum(torch.maximum(eps.add_(mean), self.u_lo), self.u_hi)
-        S = self._score(x0, u)  # (K, N)
-        w = torch.exp((S.min(dim=1, keepdim=True).values - S) * (1.0 / self.cfg.temperature))
-        w = w / w.sum(dim=1, keepdim=True)
-        # eq. 3 on the effective perturbations (after clamping)
-        self.U = self.U + self.cfg.step_size * (w[:, :, None] * (u - mean)).sum(2)
+        u = torch.minimum(torch.maximum(u, self.u_lo), self.u_hi)
+        S = self._score(x0, u, float(state[2]))  # (K, N)
+        w = torch.softmax(S * (-1.0 / self.cfg.temperature), dim=1)  # eq. 4
+        # eq. 3 on the effective perturbations (after clamping): sum_n w_n (u_n - mean) = (sum_n w_n u_n) - mean
+        self.U = torch.add(self.U, torch.matmul(w[:, None], u)[:, :, 0] - mean[:, :, 0], alpha=self.cfg.step_size)
         traj, min_gap, feasible = self._optimal(np.asarray(state, dtype=np.float64))
         out = PlanResult(
             modes=list(self.modes), states=traj, times=self._times, feasible=feasible, min_gap=min_gap,
