@@ -36,6 +36,10 @@ def test_rollout_batches_any_leading_shape():
         pp = pp + vv * 0.1 + 0.5 * a * 0.01
         vv = vv + a * 0.1
     assert np.allclose(p[:, 2, 7, -1].numpy(), pp, atol=1e-4)
+    # the step lengths are those between consecutive positions
+    steps = rollout(torch.zeros(7), u, 0.1, with_steps=True)[3]
+    prev = torch.cat([torch.zeros(3, 6, 128, 1), p[..., :-1]], dim=-1)
+    assert torch.allclose(steps, (p - prev).norm(dim=0), atol=1e-5)
 
 
 def batch(e_lat=0.0, z=1.0, v=(0.0, 0.0, 0.0), d=1.0, gap=None, H=4):
@@ -139,7 +143,8 @@ def test_optimal_trajectory_path_matches_the_batched_one(settings, apartment, ap
     assert np.allclose(res.states[:, 1:, 3:6], v[:, :, 0].permute(1, 2, 0).numpy(), atol=1e-4)
     assert np.allclose(res.states[:, 1:, 6], yaw[:, 0].numpy(), atol=1e-4)
     assert np.allclose(res.min_gap, (d - ens.radius).min(-1).values.numpy(), atol=1e-4)
-    hit = costs.collisions(d, ens._d0, ens._step_lengths(x0, p)[:, 0], ens.radius).any(-1).numpy()
+    steps = rollout(x0, u, ens.dt, with_steps=True)[3]
+    hit = costs.collisions(d, ens._d0, steps[:, 0], ens.radius).any(-1).numpy()
     assert np.array_equal(res.feasible, (res.min_gap >= 0) & ~hit)
     assert np.allclose(res.states[:, 0], x)
 

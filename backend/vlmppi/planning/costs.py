@@ -144,7 +144,8 @@ def collision_cost(r: RolloutBatch, hit: torch.Tensor, hit_cost: float, eps_nom:
 
 def control_cost(u: torch.Tensor, inv_sigma2: torch.Tensor, w_ctrl: float) -> torch.Tensor:
     """1/2 u^T Sigma^-1 u per step (eq. 2), scaled by w_ctrl; u is (4, ..., H), inv_sigma2 (4, 1, ...)."""
-    return (u * u * (inv_sigma2 * (0.5 * w_ctrl))).sum(0)
+    weights = (inv_sigma2 * (0.5 * w_ctrl)).reshape(1, 4)
+    return torch.mm(weights, (u * u).reshape(4, -1)).view(u.shape[1:])  # the weighted sum over components
 
 
 # --- guide costs, eq. 6-10 -------------------------------------------------------------------------

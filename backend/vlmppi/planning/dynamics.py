@@ -12,22 +12,24 @@ from __future__ import annotations
 import torch
 
 
-def rollout(x0: torch.Tensor, u: torch.Tensor, dt: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+def rollout(x0: torch.Tensor, u: torch.Tensor, dt: float, with_steps: bool = False):
     """States after each control step from x0 (7,) under controls u (4, ..., H).
 
-    Returns p (3, ..., H), v (3, ..., H), yaw (..., H) at t = dt, 2 dt, ..., H dt.
+    Returns p (3, ..., H), v (3, ..., H), yaw (..., H) at t = dt, 2 dt, ..., H dt, and with_steps also
+    the length of each step |p_t - p_(t-1)| (..., H) (p_0 = x0), which the contact test needs.
     """
     extra = (1,) * (u.dim() - 1)
     p0 = x0[0:3].view(3, *extra)
     v0 = x0[3:6].view(3, *extra)
     # S_t = u_1 + ... + u_t: velocity and yaw are x0 + dt S_t. Over step t the drone moves
-    # dt v_(t-1) + dt^2/2 a_t = dt v0 + dt^2 (S_t - a_t / 2), so p_t = p0 + t dt v0 + dt^2 sum_(s<=t) (S_s - a_s / 2).
+    # dt v_(t-1) + dt^2/2 a_t = dt v0 + dt^2 (S_t - a_t / 2), and p_t is the sum of those moves.
     S = torch.cumsum(u, dim=-1)
     v = torch.add(v0, S[0:3], alpha=dt)
     yaw = torch.add(x0[6], S[3], alpha=dt)
-    t = torch.arange(1, u.shape[-1] + 1, dtype=u.dtype, device=u.device) * dt
-    p = torch.cumsum(torch.add(S[0:3], u[0:3], alpha=-0.5), dim=-1)
-    p = torch.add(torch.addcmul(p0, v0, t), p, alpha=dt * dt)
+    dp = torch.add(v0 * dt, torch.add(S[0:3], u[0:3], alpha=-0.5), alpha=dt * dt)
+    p = torch.cumsum(dp, dim=-1).add_(p0)
+    if with_steps:
+        return p, v, yaw, (dp * dp).sum(0).sqrt_()
     return p, v, yaw
 
 

@@ -138,7 +138,7 @@ class MppiEnsemble:
 
     def _score(self, x0: torch.Tensor, u: torch.Tensor, z_now: float) -> torch.Tensor:
         """Cost (K, S) of control sequences u (4, K, S, H) from state x0 (7,) at altitude z_now."""
-        p, v, yaw = rollout(x0, u, self.dt)
+        p, v, yaw, steps = rollout(x0, u, self.dt, with_steps=True)
         nav, col = self.cfg.nav, self.cfg.collision
         d = self.esdf.query_planar(p)
         g = self._goal - p
@@ -151,7 +151,7 @@ class MppiEnsemble:
             fade=(dist_h * (1.0 / nav.slow_radius_m)).clamp_(max=1.0), t=self.t, to_goal=g, m=self.m)
         J = costs.nav_cost(r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal,
                            nav.w_arrive)
-        hit = costs.collisions(d, self._d0, self._step_lengths(x0, p), self.radius)
+        hit = costs.collisions(d, self._d0, steps, self.radius)
         J += costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, self.w_margin)
         J += costs.control_cost(u, self.inv_sigma2, nav.w_ctrl)
         J.addcmul_(r.fade, self.guide(r, z_now, self._z_goal, dist_h), value=self.cfg.guide_weight)
@@ -163,30 +163,20 @@ class MppiEnsemble:
         contact rule as the batch (``rollout``, ``Esdf.query_planar``, ``costs.collisions``) in numpy."""
         lim = self._u_hi_np
         u = np.clip((self.U + self.bias).cpu().numpy().astype(np.float64), -lim, lim)  # (4, K, H)
-        dt = self.dt
-        a = u[0:3]
-        v = x0[3:6, None, None] + np.cumsum(a, axis=-1) * dt
-        v_prev = np.concatenate([np.broadcast_to(x0[3:6, None, None], (3, self.K, 1)), v[..., :-1]], axis=-1)
-        p = x0[0:3, None, None] + np.cumsum(v_prev * dt + 0.5 * dt * dt * a, axis=-1)
-        yaw = x0[6] + np.cumsum(u[3], axis=-1) * dt
+        dt, K = self.dt, self.K
+        S = np.cumsum(u, axis=-1)
+        states = np.empty((K, self.H + 1, 7))
+        states[:, 0] = x0
+        states[:, 1:, 3:7] = (x0[3:7, None, None] + dt * S).transpose(1, 2, 0)  # v and yaw
+        dp = x0[3:6, None, None] * dt + dt * dt * (S[0:3] - 0.5 * u[0:3])  # as in ``rollout``
+        p = x0[0:3, None, None] + np.cumsum(dp, axis=-1)
+        states[:, 1:, 0:3] = p.transpose(1, 2, 0)
         d = self.esdf.query_planar_np(p)  # (K, H)
-        min_gap = (d - self.radius).min(axis=-1)
-        p_prev = np.concatenate([np.broadcast_to(x0[0:3, None, None], (3, self.K, 1)), p[..., :-1]], axis=-1)
-        step = np.sqrt(((p - p_prev) ** 2).sum(0))
-        d_prev = np.concatenate([np.full((self.K, 1), float(self._d0)), d[:, :-1]], axis=-1)
-        crossing = ((d < self.radius) | (d_prev + d < step)).any(axis=-1)
-        traj = np.concatenate([np.broadcast_to(x0, (self.K, 1, 7)),
-                               np.concatenate([p, v, yaw[None]], axis=0).transpose(1, 2, 0)], axis=1)
+        min_gap = d.min(axis=-1) - self.radius
+        d_prev = np.concatenate([np.full((K, 1), float(self._d0)), d[:, :-1]], axis=-1)
+        crossing = ((d < self.radius) | (d_prev + d < np.sqrt((dp * dp).sum(0)))).any(axis=-1)
         feasible = (min_gap >= self.cfg.collision.feasible_clearance_m) & ~crossing
-        return traj, min_gap, feasible
-
-    @staticmethod
-    def _step_lengths(x0: torch.Tensor, p: torch.Tensor) -> torch.Tensor:
-        """|p_t - p_(t-1)| (..., H) for positions p (3, ..., H), p_(-1) = x0."""
-        extra = (1,) * (p.dim() - 1)
-        prev = torch.cat([x0[0:3].view(3, *extra).expand(*p.shape[:-1], 1), p[..., :-1]], dim=-1)
-        dp = p - prev
-        return (dp * dp).sum(0).sqrt_()
+        return states, min_gap, feasible
 
     @torch.inference_mode()
     def step(self, state: np.ndarray, now_s: float | None = None) -> PlanResult:
@@ -211,9 +201,9 @@ class MppiEnsemble:
         w = torch.softmax(S * (-1.0 / self.cfg.temperature), dim=1)  # eq. 4
         # eq. 3 on the effective perturbations (after clamping): sum_n w_n (u_n - mean) = (sum_n w_n u_n) - mean
         self.U = torch.add(self.U, torch.matmul(w[:, None], u)[:, :, 0] - mean[:, :, 0], alpha=self.cfg.step_size)
-        traj, min_gap, feasible = self._optimal(np.asarray(state, dtype=np.float64))
+        states, min_gap, feasible = self._optimal(np.asarray(state, dtype=np.float64))
         out = PlanResult(
-            modes=list(self.modes), states=traj, times=self._times, feasible=feasible, min_gap=min_gap,
+            modes=list(self.modes), states=states, times=self._times, feasible=feasible, min_gap=min_gap,
             cost=S[:, 0].cpu().numpy().astype(np.float64), compute_ms=0.0)
         out.compute_ms = (_time.perf_counter() - t0) * 1e3
         return out

@@ -93,13 +93,13 @@ class Esdf:
         idx = torch.minimum(idx.clamp_(min=0.0), self._hi.view(3, *extra))
         i0 = idx.floor()
         f = idx - i0
-        cell = (i0 * self._strides.view(3, *extra)).sum(0).long()
-        v = self._t_cells.index_select(0, cell.reshape(-1)).T  # (8, M), corners [x][y][z]
+        cell = torch.mm(self._strides[None], i0.reshape(3, -1)).int()  # row of each point's cell, (1, M)
+        v = self._t_cells.index_select(0, cell[0]).T  # (8, M), corners [x][y][z]
         # the lerps run corner-major into a contiguous (4, M): left to itself torch would keep the
         # gather's (M, 8) layout, whose rows of four cost 2.5x as much (88 us vs 35 us at 6x128x32)
         v = torch.lerp(v[0:4], v[4:8], f[0].reshape(-1), out=p.new_empty(4, v.shape[1]))
         v = torch.lerp(v[0:2], v[2:4], f[1].reshape(-1))
-        return torch.lerp(v[0], v[1], f[2].reshape(-1)).view(cell.shape)
+        return torch.lerp(v[0], v[1], f[2].reshape(-1)).view(p.shape[1:])
 
     def distance_at(self, p) -> float:
         """The same trilinear value for one point, in plain numpy (a torch call costs ~0.1 ms of overhead)."""
