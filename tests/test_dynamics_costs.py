@@ -106,6 +106,16 @@ def test_aggressive_rewards_speed_to_goal_and_allows_a_loose_margin():
     assert c(gap=0.0) > c(gap=0.06)
 
 
+@pytest.mark.parametrize("goal_z", [1.0, 2.0])
+def test_axis_deviation_is_the_distance_to_the_start_goal_line(goal_z):
+    m = costs.MissionTensors(start=(0.0, 0.0, 1.0), goal=(4.0, 0.0, goal_z), n_long=(1.0, 0.0, 0.0),
+                             n_lat=(0.0, 1.0, 0.0))
+    p = torch.tensor([[-1.0, 1.0, 2.0, 5.0], [0.5, -0.2, 0.0, 1.0], [1.0, 1.3, 2.0, 0.4]])
+    line_z = 1.0 + (goal_z - 1.0) * torch.clamp(p[0] / 4.0, 0.0, 1.0)
+    expected = p[1] ** 2 + (p[2] - line_z) ** 2
+    assert torch.allclose(costs.axis_deviation_sq(p, costs.lateral_offset(p, m), m), expected)
+
+
 def test_collisions_catch_thin_walls_and_stay_crashed():
     d = torch.tensor([[1.0, 0.5, 0.2, 0.2, 0.5]])
     step = torch.tensor([[0.1, 0.1, 0.1, 0.8, 0.1]])  # the 4th step jumps 0.8 m with 0.2 m free at both ends

@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import torch
 
+from .dynamics import sum_components
+
 
 @dataclass
 class RolloutBatch:
@@ -86,10 +88,13 @@ def longitudinal_progress(p: torch.Tensor, m: MissionTensors) -> torch.Tensor:
 def axis_deviation_sq(p: torch.Tensor, e_lat: torch.Tensor, m: MissionTensors) -> torch.Tensor:
     """||e_lat||^2 of eq. 6-7, the lateral error as a vector: horizontal offset and height above or
     below the start-goal line at the same progress along it."""
-    length = ((m.goal[0] - m.start[0]) ** 2 + (m.goal[1] - m.start[1]) ** 2) ** 0.5
-    s = torch.clamp(longitudinal_progress(p, m) * (1.0 / length), 0.0, 1.0)
-    dz = p[2] - m.start[2] - s * (m.goal[2] - m.start[2])
-    return e_lat * e_lat + dz * dz
+    dz = p[2] - m.start[2]
+    rise = m.goal[2] - m.start[2]
+    if rise:  # the line climbs or descends: the height of the line at the same progress
+        length = ((m.goal[0] - m.start[0]) ** 2 + (m.goal[1] - m.start[1]) ** 2) ** 0.5
+        s = torch.clamp(longitudinal_progress(p, m) * (1.0 / length), 0.0, 1.0)
+        dz -= s * rise
+    return torch.addcmul(dz * dz, e_lat, e_lat)
 
 
 def goal_speed(p: torch.Tensor, v: torch.Tensor, dist_goal: torch.Tensor, m: MissionTensors,
@@ -98,7 +103,7 @@ def goal_speed(p: torch.Tensor, v: torch.Tensor, dist_goal: torch.Tensor, m: Mis
     if to_goal is None:
         vg = v[0] * (m.goal[0] - p[0]) + v[1] * (m.goal[1] - p[1]) + v[2] * (m.goal[2] - p[2])
     else:
-        vg = (v * to_goal).sum(0)
+        vg = sum_components(v * to_goal)
     return vg / dist_goal.clamp(min=1e-6)
 
 

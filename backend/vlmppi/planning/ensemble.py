@@ -20,7 +20,7 @@ from ..modes import MODES
 from ..world.esdf import Esdf
 from ..world.scene import Mission
 from . import costs
-from .dynamics import rollout
+from .dynamics import rollout, sum_components
 from .guides import EnsembleGuide
 from .memory import tune_allocator
 
@@ -147,7 +147,8 @@ class MppiEnsemble:
         r = costs.RolloutBatch(
             p=p, v=v, yaw=yaw, d=d, gap=d - self.radius,
             e_lat=torch.addmm(self._lat0, self._n_lat, p.view(3, -1)).view(d.shape),
-            speed=(v * v).sum(0).sqrt_(), v_long=torch.mm(self._n_long, v.view(3, -1)).view(d.shape), dist_goal=dist,
+            speed=sum_components(v * v).sqrt_(), v_long=torch.mm(self._n_long, v.view(3, -1)).view(d.shape),
+            dist_goal=dist,
             fade=(dist_h * (1.0 / nav.slow_radius_m)).clamp_(max=1.0), t=self.t, to_goal=g, m=self.m)
         J = costs.nav_cost(r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal,
                            nav.w_arrive)

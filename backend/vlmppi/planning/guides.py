@@ -63,7 +63,10 @@ class EnsembleGuide:
                 self.aggressive = (k, mc)
             else:
                 raise KeyError(key)
-        self.axis_runs, self.hug_runs = _runs(axis), _runs(hug)
+        # each run of adjacent rows with the slices of its weights, cut once here
+        self.axis_runs = [(rows, self.w_axis[rows]) for rows in _runs(axis)]
+        self.hug_runs = [(rows, self.hug_ref[rows], -self.hug_side[rows], self.w_trk[rows], self.w_barr[rows])
+                         for rows in _runs(hug)]
         self.any_speed = bool(self.w_speed.any())
 
     def __call__(self, r: costs.RolloutBatch, z_now: float, z_goal: float, dist_goal_h: torch.Tensor) -> torch.Tensor:
@@ -72,14 +75,13 @@ class EnsembleGuide:
         if self.any_speed:
             J.addcmul_(r.speed, self.w_speed)
         J += self.offset
-        for rows in self.axis_runs:
-            e_axis_sq = costs.axis_deviation_sq(r.p[:, rows], r.e_lat[rows], self.m)
-            J[rows].addcmul_(e_axis_sq, self.w_axis[rows])
-        for rows in self.hug_runs:
+        for rows, w_axis in self.axis_runs:
+            J[rows].addcmul_(costs.axis_deviation_sq(r.p[:, rows], r.e_lat[rows], self.m), w_axis)
+        for rows, ref, wrong_way, w_trk, w_barr in self.hug_runs:
             e_lat = r.e_lat[rows]
-            err = e_lat - self.hug_ref[rows]
-            wrong = (e_lat * -self.hug_side[rows]).clamp_(min=0.0)
-            J[rows].addcmul_(err * self.w_trk[rows], err).addcmul_(wrong * self.w_barr[rows], wrong)
+            err = e_lat - ref
+            wrong = (e_lat * wrong_way).clamp_(min=0.0)
+            J[rows].addcmul_(err * w_trk, err).addcmul_(wrong * w_barr, wrong)
         if self.safe_center is not None:
             k, mc = self.safe_center
             J[k].add_(torch.clamp(r.d[k], max=mc.d_max_m), alpha=-mc.w_clr)
