@@ -36,6 +36,10 @@ def test_rollout_batches_any_leading_shape():
         pp = pp + vv * 0.1 + 0.5 * a * 0.01
         vv = vv + a * 0.1
     assert np.allclose(p[:, 2, 7, -1].numpy(), pp, atol=1e-4)
+    # the step lengths are those between consecutive positions
+    steps = rollout(torch.zeros(7), u, 0.1, with_steps=True)[3]
+    prev = torch.cat([torch.zeros(3, 6, 128, 1), p[..., :-1]], dim=-1)
+    assert torch.allclose(steps, (p - prev).norm(dim=0), atol=1e-5)
 
 
 def batch(e_lat=0.0, z=1.0, v=(0.0, 0.0, 0.0), d=1.0, gap=None, H=4):
@@ -102,6 +106,16 @@ def test_aggressive_rewards_speed_to_goal_and_allows_a_loose_margin():
     assert c(gap=0.0) > c(gap=0.06)
 
 
+@pytest.mark.parametrize("goal_z", [1.0, 2.0])
+def test_axis_deviation_is_the_distance_to_the_start_goal_line(goal_z):
+    m = costs.MissionTensors(start=(0.0, 0.0, 1.0), goal=(4.0, 0.0, goal_z), n_long=(1.0, 0.0, 0.0),
+                             n_lat=(0.0, 1.0, 0.0))
+    p = torch.tensor([[-1.0, 1.0, 2.0, 5.0], [0.5, -0.2, 0.0, 1.0], [1.0, 1.3, 2.0, 0.4]])
+    line_z = 1.0 + (goal_z - 1.0) * torch.clamp(p[0] / 4.0, 0.0, 1.0)
+    expected = p[1] ** 2 + (p[2] - line_z) ** 2
+    assert torch.allclose(costs.axis_deviation_sq(p, costs.lateral_offset(p, m), m), expected)
+
+
 def test_collisions_catch_thin_walls_and_stay_crashed():
     d = torch.tensor([[1.0, 0.5, 0.2, 0.2, 0.5]])
     step = torch.tensor([[0.1, 0.1, 0.1, 0.8, 0.1]])  # the 4th step jumps 0.8 m with 0.2 m free at both ends
@@ -139,6 +153,38 @@ def test_optimal_trajectory_path_matches_the_batched_one(settings, apartment, ap
     assert np.allclose(res.states[:, 1:, 3:6], v[:, :, 0].permute(1, 2, 0).numpy(), atol=1e-4)
     assert np.allclose(res.states[:, 1:, 6], yaw[:, 0].numpy(), atol=1e-4)
     assert np.allclose(res.min_gap, (d - ens.radius).min(-1).values.numpy(), atol=1e-4)
-    hit = costs.collisions(d, ens._d0, ens._step_lengths(x0, p)[:, 0], ens.radius).any(-1).numpy()
+    steps = rollout(x0, u, ens.dt, with_steps=True)[3]
+    hit = costs.collisions(d, ens._d0, steps[:, 0], ens.radius).any(-1).numpy()
     assert np.array_equal(res.feasible, (res.min_gap >= 0) & ~hit)
     assert np.allclose(res.states[:, 0], x)
+
+
+@pytest.mark.parametrize("order", [[0, 1, 2, 3, 4, 5], [5, 3, 1, 4, 0, 2], [2], [4, 0]])
+def test_batched_guide_equals_each_modes_own_function(settings, order):
+    """guides.EnsembleGuide, all modes in one pass, against costs.guide_cost + guide_offset row by row."""
+    from vlmppi.modes import MODES
+    from vlmppi.planning.guides import EnsembleGuide
+    K, N, H, dt = len(order), 16, 32, 0.1
+    g = torch.Generator().manual_seed(3)
+    m = costs.MissionTensors(start=(0.0, 0.0, 1.0), goal=(6.0, 2.0, 1.5), n_long=(0.948683, 0.316228, 0.0),
+                             n_lat=(-0.316228, 0.948683, 0.0))
+    p = torch.randn(3, K, N, H, generator=g) * 2.0 + torch.tensor([3.0, 1.0, 1.5]).view(3, 1, 1, 1)
+    v = torch.randn(3, K, N, H, generator=g)
+    d = torch.rand(K, N, H, generator=g) * 1.5 - 0.2
+    to_goal = torch.tensor(m.goal).view(3, 1, 1, 1) - p
+    dist = (to_goal * to_goal).sum(0).sqrt()
+    dist_h = to_goal[0:2].pow(2).sum(0).sqrt()
+    t = torch.arange(1, H + 1) * dt
+    r = costs.RolloutBatch(p=p, v=v, yaw=torch.zeros(K, N, H), d=d, gap=d - 0.16, e_lat=costs.lateral_offset(p, m),
+                           speed=(v * v).sum(0).sqrt(), v_long=v[0] * m.n_long[0] + v[1] * m.n_long[1],
+                           dist_goal=dist, fade=torch.ones(K, N, H), t=t, m=m)
+    keys = [MODES[i].key for i in order]
+    params = [getattr(settings.modes, key) for key in keys]
+    z_now, z_goal = 1.2, m.goal[2]
+    expected = torch.stack([costs.guide_cost(key, mc, r.row(k), z_now, z_goal, dist_h[k], H * dt)
+                            + costs.guide_offset(key, mc, mc.v_max_mps, t)
+                            for k, (key, mc) in enumerate(zip(keys, params))])
+    fused = EnsembleGuide(keys, params, [mc.v_max_mps for mc in params], t, H * dt, m)
+    assert torch.allclose(fused(r, z_now, z_goal, dist_h), expected, rtol=1e-5, atol=1e-4)
+    r.to_goal = to_goal  # the ensemble hands over goal - p; the same result
+    assert torch.allclose(fused(r, z_now, z_goal, dist_h), expected, rtol=1e-5, atol=1e-4)

@@ -12,20 +12,32 @@ from __future__ import annotations
 import torch
 
 
-def rollout(x0: torch.Tensor, u: torch.Tensor, dt: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+def rollout(x0: torch.Tensor, u: torch.Tensor, dt: float, with_steps: bool = False):
     """States after each control step from x0 (7,) under controls u (4, ..., H).
 
-    Returns p (3, ..., H), v (3, ..., H), yaw (..., H) at t = dt, 2 dt, ..., H dt.
+    Returns p (3, ..., H), v (3, ..., H), yaw (..., H) at t = dt, 2 dt, ..., H dt, and with_steps also
+    the length of each step |p_t - p_(t-1)| (..., H) (p_0 = x0), which the contact test needs.
     """
     extra = (1,) * (u.dim() - 1)
     p0 = x0[0:3].view(3, *extra)
     v0 = x0[3:6].view(3, *extra)
-    a = u[0:3]
-    v = v0 + torch.cumsum(a, dim=-1) * dt
-    v_prev = torch.cat([v0.expand(*v.shape[:-1], 1), v[..., :-1]], dim=-1)
-    p = p0 + torch.cumsum(v_prev * dt + (0.5 * dt * dt) * a, dim=-1)
-    yaw = x0[6] + torch.cumsum(u[3], dim=-1) * dt
+    # S_t = u_1 + ... + u_t: velocity and yaw are x0 + dt S_t. Over step t the drone moves
+    # dt v_(t-1) + dt^2/2 a_t = dt v0 + dt^2 (S_t - a_t / 2), and p_t is the sum of those moves.
+    S = torch.cumsum(u, dim=-1)
+    v = torch.add(v0, S[0:3], alpha=dt)
+    yaw = torch.add(x0[6], S[3], alpha=dt)
+    dp = torch.add(v0 * dt, torch.add(S[0:3], u[0:3], alpha=-0.5), alpha=dt * dt)
+    p = torch.cumsum(dp, dim=-1).add_(p0)
+    if with_steps:
+        return p, v, yaw, sum_components(dp * dp).sqrt_()
     return p, v, yaw
+
+
+def sum_components(x: torch.Tensor) -> torch.Tensor:
+    """x.sum(0) for x (C, ...) in the components-first layout, as one matrix product: torch's reduction
+    over the leading dimension takes ~3x as long on CPU (25 us vs 9 us for 3 x 6x128x32)."""
+    ones = torch.ones(1, x.shape[0], dtype=x.dtype, device=x.device)
+    return torch.mm(ones, x.reshape(x.shape[0], -1)).view(x.shape[1:])
 
 
 def wrap_angle(a: torch.Tensor) -> torch.Tensor:
