@@ -51,3 +51,32 @@ def test_a_10_s_answer_while_the_drone_flies():
         cmds = [m["command"] for _, m in rec.messages["/operator/command"]]
         assert cmds[:3] == ["instruction", "start", "instruction"]
         assert rec.count("/fpv/image") == 0  # nobody watched the FPV, so none was rendered
+
+
+def test_sigterm_with_a_viewer_attached_stops_the_console_and_closes_the_record():
+    """Stopping the console (SIGTERM, as docker stop does) while a browser holds the MJPEG stream open:
+    it exits within seconds and the flight's record is closed with its outcome."""
+    import threading
+    with ConsoleServer("--time-scale", "1") as server:
+        assert httpx.post(server.url + "/api/mission/start", json={}, timeout=15).status_code == 200
+        record = httpx.get(server.url + "/api/health", timeout=5).json()["record"]
+        got = []
+
+        def viewer():
+            try:
+                with httpx.stream("GET", server.url + "/stream/fpv", timeout=30) as s:
+                    for chunk in s.iter_bytes():
+                        got.append(len(chunk))
+            except httpx.HTTPError:
+                pass
+        threading.Thread(target=viewer, daemon=True).start()
+        deadline = time.monotonic() + 10
+        while sum(got) < 20000 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert sum(got) >= 20000  # a frame or more came through
+        t0 = time.monotonic()
+        server.proc.terminate()
+        server.proc.wait(timeout=15)
+        assert time.monotonic() - t0 < 10 and server.proc.returncode == 0
+    rec = read_record(record)
+    assert rec.complete and rec.outcome["outcome"] == "stopped" and rec.count("/fpv/image") > 0

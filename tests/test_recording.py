@@ -263,3 +263,13 @@ def test_replay_service_timeline(recorded):
     time.sleep(0.3)
     assert rs.snapshot()["t"] == t_paused
     rs.stop()
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["replay", "/nonexistent/flight.mcap"], "no such flight record"),
+    (["replay", "README.md"], "is not an MCAP file"),
+    (["replay", "README.md", "--speed", "0"], "--speed must be in (0, 64]"),
+])
+def test_replay_bad_input(args, needle):
+    r = cli(*args, "--port", "0", "--viser-port", "0", timeout=60)
+    assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr

@@ -139,8 +139,15 @@ def _run_console(app, args, service, bridge) -> int:
     import uvicorn
     # uvicorn re-raises SIGTERM once it has shut down; as SystemExit it ends through the `finally` below
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
+
+    class Server(uvicorn.Server):
+        def handle_exit(self, sig, frame):
+            app.state.stopping.set()  # the open streams (MJPEG, telemetry) end, so the shutdown is quick
+            super().handle_exit(sig, frame)
+
+    config = uvicorn.Config(app, host=args.host, port=args.port, log_level="warning", timeout_graceful_shutdown=3)
     try:
-        uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
+        Server(config).run()
     finally:
         if bridge:
             bridge.stop()

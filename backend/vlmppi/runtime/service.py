@@ -56,6 +56,7 @@ class MissionService(FrameSource):
         self._init_frames()
         self._last_render = 0.0
         self._stop = threading.Event()
+        self._closed = False
         self.active = False  # the loop is stepping (a mission was started and has not ended)
         self._instruction: str | None = None
         self._early_commands: list[tuple] = []  # commands before the first start, for the record
@@ -93,11 +94,26 @@ class MissionService(FrameSource):
 
     def stop(self) -> None:
         self._stop.set()
-        self.thread.join(timeout=5)
-        self.loop.finish(if_unfinished="stopped")
-        self.loop.vehicle.close()
+        if self.thread.is_alive():
+            self.thread.join(timeout=10)  # the loop thread closes the flight and its GL context itself
+        else:
+            self._close()
+
+    def _close(self) -> None:
+        """Close the record with the outcome "stopped" and free the renderer, on the thread that owns them
+        (the GL context is current on the loop thread: another thread gets EGL_BAD_ACCESS)."""
+        if not self._closed:
+            self._closed = True
+            self.loop.finish(if_unfinished="stopped")
+            self.loop.vehicle.close()
 
     def _run(self) -> None:
+        try:
+            self._loop_until_stopped()
+        finally:
+            self._close()
+
+    def _loop_until_stopped(self) -> None:
         pid_every = self.loop.pid_every
         while not self._stop.is_set():
             self._drain_commands()

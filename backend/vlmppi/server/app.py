@@ -7,6 +7,7 @@ import ipaddress
 import logging
 import os
 import secrets
+import threading
 from pathlib import Path
 
 from fastapi import Depends, FastAPI, HTTPException, Request, WebSocket, WebSocketDisconnect
@@ -45,6 +46,7 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
     app = FastAPI(title="vlmppi operator console", version=__version__,
                   description="Language-conditioned drone navigation: mission control, telemetry, FPV overlay.")
     app.state.service = service
+    app.state.stopping = stopping = threading.Event()  # set when the server shuts down: streams end
     replay = hasattr(service, "replay_state")
 
     # --- errors: one clear message, 4xx --------------------------------------------------------------
@@ -148,7 +150,7 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
                 # with no viewer change) is sent again every second: a browser shows a part only once more
                 # data follows it, and a proxy keeps a stream open only while bytes flow
                 yield b"--frame\r\n"
-                while not await request.is_disconnected():
+                while not stopping.is_set() and not await request.is_disconnected():
                     fid, frame = await asyncio.to_thread(service.wait_frame, last, 1.0)
                     if frame is None:
                         continue
@@ -168,7 +170,7 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
         loop = asyncio.get_running_loop()
         next_t = loop.time()
         try:
-            while True:
+            while not stopping.is_set():
                 snap = service.snapshot()
                 if snap["seq"] != last:
                     last = snap["seq"]
