@@ -17,8 +17,10 @@ RUN uv pip install --system --no-cache -e .
 
 ENV MUJOCO_GL=egl \
     XDG_CACHE_HOME=/cache \
+    VLMPPI_RECORD__DIR=/runs \
     PYTHONUNBUFFERED=1
-VOLUME ["/cache"]
+# the ESDF cache; the flight records (MCAP), which outlive the container
+VOLUME ["/cache", "/runs"]
 EXPOSE 8000 8080
 # Bound to all interfaces inside the container: control calls then need VLMPPI_TOKEN (set it in compose).
 CMD ["vlmppi", "serve", "--host", "0.0.0.0", "--port", "8000", "--viser-port", "8080"]

@@ -17,6 +17,9 @@ services:
       VLMPPI_GROUNDING__OPENAI__MODEL: ${VLMPPI_GROUNDING__OPENAI__MODEL:-gpt-4o-mini}
     volumes:
       - esdf-cache:/cache
+      - ./runs:/runs  # flight records: `vlmppi runs` and `vlmppi replay` read them on the host
+    # SIGTERM closes the current flight's record and exits within seconds
+    stop_grace_period: 15s
     restart: unless-stopped
 volumes:
   esdf-cache:

@@ -335,18 +335,17 @@ class FlightRecorder:
     def close(self, outcome: dict | None = None, t: float | None = None) -> None:
         """Write the outcome (when the flight has one) and the file's summary; idempotent."""
         self._stop.set()
-        if self.dead and not hasattr(self, "_writer"):
-            return
         with self._lock:
-            if not self.dead:
-                try:
-                    if outcome is not None:
-                        if t is not None:
-                            self._event(t, f"outcome {outcome.get('outcome')}")
-                        self._writer.write_metadata("vlmppi.outcome", {k: json.dumps(v) for k, v in outcome.items()})
-                    self._writer.close()
-                except Exception as e:
-                    self._die(f"closing {self.path} failed ({type(e).__name__}: {e})")
+            if self.dead:  # closed already, or after a failure (which let go of the file)
+                return
+            try:
+                if outcome is not None:
+                    if t is not None:
+                        self._event(t, f"outcome {outcome.get('outcome')}")
+                    self._writer.write_metadata("vlmppi.outcome", {k: json.dumps(v) for k, v in outcome.items()})
+                self._writer.close()
+            except Exception as e:
+                self._die(f"closing {self.path} failed ({type(e).__name__}: {e})")
             self.dead = True
 
 

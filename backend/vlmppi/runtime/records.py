@@ -106,8 +106,7 @@ def read_record(path: Path | str, topics: set[str] | None = None) -> FlightRecor
     if t0_ns is None:
         t0_ns = min((lt for _, lt, _ in pending), default=0)
     for topic, lt, value in sorted(pending, key=lambda x: x[1]):
-        if topics is None or topic in topics or topic == "/scene/info":
-            rec.messages.setdefault(topic, []).append(((lt - t0_ns) / 1e9, value))
+        rec.messages.setdefault(topic, []).append(((lt - t0_ns) / 1e9, value))
     return rec
 
 

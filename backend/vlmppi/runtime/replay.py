@@ -68,7 +68,7 @@ class ReplayService(FrameSource):
         self.record = rec
         self.scene = scene_from_info(info)
         self.camera = PinholeCamera.from_config(CameraConfig(**info["camera"]))
-        tel = [(t, m) for t, m in rec.messages.get("/telemetry", [])]
+        tel = rec.messages.get("/telemetry")
         if not tel:
             raise RecordError(f"{self.path} holds no telemetry: nothing to replay")
         self.tel = _Timeline([(m["t"], m) for _, m in tel])
