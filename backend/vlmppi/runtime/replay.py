@@ -17,11 +17,10 @@ import numpy as np
 
 from ..config import CameraConfig, Settings
 from ..grounding.camera import PinholeCamera
-from ..modes import MODES
 from ..world.scene import Mission, Scene, StaticGeom
 from .records import RecordError, read_record
 from .service import CommandError
-from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out
+from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out, mode_out
 
 
 def scene_from_info(info: dict) -> Scene:
@@ -190,12 +189,8 @@ class ReplayService(FrameSource):
         return self.positions[: self.tel.index(self._t) + 1][-2000:]
 
     def mode_info(self, index: int) -> dict:
-        m = MODES[index]
-        plan = self.plans.at(self._t)
-        params = getattr(self.settings.modes, m.key).model_dump()
-        return {"index": m.index, "key": m.key, "name": m.name, "colour": m.colour, "description": m.description,
-                "enabled": bool(plan["enabled"][index]) if plan else True,
-                "params": {k: list(v) if isinstance(v, tuple) else v for k, v in params.items()}}
+        plan = self.plans.at(self._t)  # on the menu as recorded; the parameters are today's config
+        return mode_out(self.settings, index, plan["enabled"][index] if plan else True)
 
     # --- control: refused ----------------------------------------------------------------------------
 

@@ -28,7 +28,7 @@ from .clock import WallClock
 from .flight import world_for
 from .mission import MissionLoop
 from .recording import open_recorder
-from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out
+from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out, mode_out
 
 log = logging.getLogger(__name__)
 
@@ -360,11 +360,7 @@ class MissionService(FrameSource):
         return self._recorded("patch_mode", {"mode": mode.key, "enabled": enabled, "params": params}, fn, check)
 
     def mode_info(self, index: int) -> dict:
-        m = MODES[index]
-        params = getattr(self.settings.modes, m.key).model_dump()
-        return {"index": m.index, "key": m.key, "name": m.name, "colour": m.colour, "description": m.description,
-                "enabled": self.loop.enabled[index], "params": {k: list(v) if isinstance(v, tuple) else v
-                                                                for k, v in params.items()}}
+        return mode_out(self.settings, index, self.loop.enabled[index])
 
     def _require_flying(self) -> None:
         if not self.active:

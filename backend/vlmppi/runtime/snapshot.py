@@ -16,6 +16,14 @@ def decision_out(d: dict | None) -> dict | None:
     return None if d is None else {k: d.get(k) for k in DECISION_FIELDS}
 
 
+def mode_out(settings, index: int, enabled: bool) -> dict:
+    """One entry of /api/modes: the catalog's fields, whether it is on the menu, its guide parameters."""
+    m = MODES[index]
+    params = getattr(settings.modes, m.key).model_dump()
+    return {"index": m.index, "key": m.key, "name": m.name, "colour": m.colour, "description": m.description,
+            "enabled": bool(enabled), "params": {k: list(v) if isinstance(v, tuple) else v for k, v in params.items()}}
+
+
 def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> list[dict]:
     """Each mode's optimal trajectory for the page and the 3D view (every second waypoint is enough)."""
     out = []
