@@ -249,7 +249,8 @@ class MissionLoop:
         if self.grounding is not None:
             self.grounding.close()
             for d in self.grounding.decisions:  # answers that never came back are recorded as such
-                self.recorder.answer(d, st.t)
+                if d.outcome == "pending":
+                    self.recorder.answer(d, st.t)
             decisions = [d.as_dict() for d in self.grounding.decisions]
         result = FlightResult(outcome=self.outcome or if_unfinished, track=self.track, planner_ms=self.planner_ms,
                               contact=getattr(self.vehicle, "contact_geom", None), modes=self.timeline,

@@ -151,7 +151,6 @@ class FlightRecorder:
         }
         self.counts = {topic: 0 for topic in self._ch}
         self._last_mode: tuple | None = None
-        self._answered: set[int] = set()
         self._writer.write_metadata("vlmppi.flight", {k: str(v) for k, v in
                                                      {**meta, "version": __version__, "t0_ns": self._t0_ns}.items()})
         self._write_scene(scene, camera_cfg)
@@ -312,9 +311,6 @@ class FlightRecorder:
 
     @_safe
     def answer(self, decision, t: float | None = None) -> None:
-        if id(decision) in self._answered:
-            return
-        self._answered.add(id(decision))
         t = decision.t_applied if decision.t_applied is not None else (t if t is not None else decision.t_query)
         self._log("/selector/answer", decision.as_dict(), t)
         what = decision.key if decision.outcome == "ok" else decision.reason
