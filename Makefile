@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 UV     := $(PYTHON) -m uv
 SCENE  ?= apartment
 
-.PHONY: setup test demo bench table accuracy clean
+.PHONY: setup test lint format demo bench table accuracy clean
 
 setup: $(VENV)/.installed
 
@@ -17,6 +17,14 @@ $(VENV)/.installed: pyproject.toml
 
 test: setup
 	$(BIN)/python -m pytest
+
+lint: setup
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format: setup
+	$(BIN)/ruff check --fix .
+	$(BIN)/ruff format .
 
 demo: setup
 	$(BIN)/vlmppi serve --scene $(SCENE) --selector offline

@@ -27,8 +27,14 @@ import httpx
 from websockets.sync.client import connect
 
 ROOT = Path(__file__).resolve().parents[1]
-INSTRUCTIONS = ["keep to the left", "hug the right wall", "go over the boxes", "fly safely in the middle",
-                "as fast as you can", "take the direct path"]
+INSTRUCTIONS = [
+    "keep to the left",
+    "hug the right wall",
+    "go over the boxes",
+    "fly safely in the middle",
+    "as fast as you can",
+    "take the direct path",
+]
 
 
 def free_port() -> int:
@@ -54,7 +60,10 @@ class Viewer:
         self.telemetry = 0
         self.frames = 0
         self.errors = 0
-        self.threads = [threading.Thread(target=self._ws, daemon=True), threading.Thread(target=self._mjpeg, daemon=True)]
+        self.threads = [
+            threading.Thread(target=self._ws, daemon=True),
+            threading.Thread(target=self._mjpeg, daemon=True),
+        ]
         for t in self.threads:
             t.start()
 
@@ -111,9 +120,14 @@ def main() -> int:
     port = free_port()
     runs = tempfile.mkdtemp(prefix="vlmppi-soak-runs-")
     env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), VLMPPI_RECORD__DIR=runs)
-    server = subprocess.Popen([sys.executable, "-m", "vlmppi.cli", "serve", "--port", str(port), "--viser-port", "0",
-                               "--time-scale", "1"], cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.PIPE, text=True)
+    server = subprocess.Popen(
+        [sys.executable, "-m", "vlmppi.cli", "serve", "--port", str(port), "--viser-port", "0", "--time-scale", "1"],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     base = f"http://127.0.0.1:{port}"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
@@ -123,7 +137,9 @@ def main() -> int:
         except httpx.HTTPError:
             time.sleep(0.3)
     else:
-        print("the console did not come up:", server.stderr.read() if server.poll() is not None else "", file=sys.stderr)
+        print(
+            "the console did not come up:", server.stderr.read() if server.poll() is not None else "", file=sys.stderr
+        )
         server.kill()
         return 1
     stop = threading.Event()
@@ -133,8 +149,11 @@ def main() -> int:
     samples = []
     t_start = time.monotonic()
     last = (t_start, [0] * len(viewers), [0] * len(viewers))
-    print(f"{'t_s':>6} {'rss_mb':>8} {'threads':>7} {'telemetry_hz(min/mean)':>23} {'fpv_fps(min/mean)':>18} "
-          f"{'missions':>8} {'errors':>6}", flush=True)
+    print(
+        f"{'t_s':>6} {'rss_mb':>8} {'threads':>7} {'telemetry_hz(min/mean)':>23} {'fpv_fps(min/mean)':>18} "
+        f"{'missions':>8} {'errors':>6}",
+        flush=True,
+    )
     try:
         while time.monotonic() - t_start < args.minutes * 60:
             time.sleep(args.interval)
@@ -147,14 +166,23 @@ def main() -> int:
             last = (now, tel, fr)
             ps = proc_status(server.pid)
             flown = sum(v for k, v in stats.items() if k in ("goal", "collision", "timeout"))
-            s = {"t_s": round(now - t_start, 1), **{k: round(v, 1) for k, v in ps.items()},
-                 "telemetry_hz_min": round(min(hz), 1), "telemetry_hz_mean": round(sum(hz) / len(hz), 1),
-                 "fpv_fps_min": round(min(fps), 1), "fpv_fps_mean": round(sum(fps) / len(fps), 1),
-                 "missions": flown, "viewer_errors": sum(v.errors for v in viewers)}
+            s = {
+                "t_s": round(now - t_start, 1),
+                **{k: round(v, 1) for k, v in ps.items()},
+                "telemetry_hz_min": round(min(hz), 1),
+                "telemetry_hz_mean": round(sum(hz) / len(hz), 1),
+                "fpv_fps_min": round(min(fps), 1),
+                "fpv_fps_mean": round(sum(fps) / len(fps), 1),
+                "missions": flown,
+                "viewer_errors": sum(v.errors for v in viewers),
+            }
             samples.append(s)
-            print(f"{s['t_s']:>6} {s['rss_mb']:>8.1f} {s['threads']:>7} {s['telemetry_hz_min']:>11.1f} / "
-                  f"{s['telemetry_hz_mean']:<9.1f} {s['fpv_fps_min']:>7.1f} / {s['fpv_fps_mean']:<8.1f} "
-                  f"{flown:>8} {s['viewer_errors']:>6}", flush=True)
+            print(
+                f"{s['t_s']:>6} {s['rss_mb']:>8.1f} {s['threads']:>7} {s['telemetry_hz_min']:>11.1f} / "
+                f"{s['telemetry_hz_mean']:<9.1f} {s['fpv_fps_min']:>7.1f} / {s['fpv_fps_mean']:<8.1f} "
+                f"{flown:>8} {s['viewer_errors']:>6}",
+                flush=True,
+            )
     finally:
         stop.set()
         server.terminate()
@@ -166,19 +194,27 @@ def main() -> int:
     after_warmup = samples[min(1, len(samples) - 1)] if samples else {}
     final = samples[-1] if samples else {}
     records = sorted(Path(runs).rglob("*.mcap"))
-    print(json.dumps({
-        "minutes": args.minutes, "viewers": args.viewers,
-        "rss_mb_first_sample": first.get("rss_mb"), "rss_mb_after_warmup": after_warmup.get("rss_mb"),
-        "rss_mb_end": final.get("rss_mb"), "rss_growth_after_warmup_mb": round(final.get("rss_mb", 0)
-                                                                              - after_warmup.get("rss_mb", 0), 1),
-        "telemetry_hz_min": min((s["telemetry_hz_min"] for s in samples), default=None),
-        "telemetry_hz_mean": round(sum(s["telemetry_hz_mean"] for s in samples) / max(1, len(samples)), 1),
-        "fpv_fps_min": min((s["fpv_fps_min"] for s in samples), default=None),
-        "fpv_fps_mean": round(sum(s["fpv_fps_mean"] for s in samples) / max(1, len(samples)), 1),
-        "missions": {k: v for k, v in stats.items()}, "records": len(records),
-        "record_mb": round(sum(p.stat().st_size for p in records) / 2**20, 1),
-        "viewer_errors": final.get("viewer_errors"), "threads_end": final.get("threads"),
-    }))
+    print(
+        json.dumps(
+            {
+                "minutes": args.minutes,
+                "viewers": args.viewers,
+                "rss_mb_first_sample": first.get("rss_mb"),
+                "rss_mb_after_warmup": after_warmup.get("rss_mb"),
+                "rss_mb_end": final.get("rss_mb"),
+                "rss_growth_after_warmup_mb": round(final.get("rss_mb", 0) - after_warmup.get("rss_mb", 0), 1),
+                "telemetry_hz_min": min((s["telemetry_hz_min"] for s in samples), default=None),
+                "telemetry_hz_mean": round(sum(s["telemetry_hz_mean"] for s in samples) / max(1, len(samples)), 1),
+                "fpv_fps_min": min((s["fpv_fps_min"] for s in samples), default=None),
+                "fpv_fps_mean": round(sum(s["fpv_fps_mean"] for s in samples) / max(1, len(samples)), 1),
+                "missions": {k: v for k, v in stats.items()},
+                "records": len(records),
+                "record_mb": round(sum(p.stat().st_size for p in records) / 2**20, 1),
+                "viewer_errors": final.get("viewer_errors"),
+                "threads_end": final.get("threads"),
+            }
+        )
+    )
     return 0
 
 

@@ -11,10 +11,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "backend"))
 
-from vlmppi.config import Settings  # noqa: E402
-from vlmppi.modes import resolve_mode  # noqa: E402
-from vlmppi.runtime.flight import fly_mode  # noqa: E402
-from vlmppi.world import load_scene  # noqa: E402
+from vlmppi.config import Settings
+from vlmppi.modes import resolve_mode
+from vlmppi.runtime.flight import fly_mode
+from vlmppi.world import load_scene
 
 settings = Settings()
 scene = load_scene("apartment", settings.world.scenes_dir)

@@ -11,9 +11,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "backend"))
 
-from vlmppi.config import Settings  # noqa: E402
-from vlmppi.runtime.ground import ground  # noqa: E402
-from vlmppi.world import load_scene  # noqa: E402
+from vlmppi.config import Settings
+from vlmppi.runtime.ground import ground
+from vlmppi.world import load_scene
 
 settings = Settings()
 scene = load_scene("apartment", settings.world.scenes_dir)

@@ -5,18 +5,20 @@
 Shows: building a scene with the drone attached and rendering it headless with MuJoCo's free camera.
 """
 
+import os
 import sys
 from pathlib import Path
 
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: it picks its GL backend then
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "backend"))
 
-from vlmppi.config import Settings  # noqa: E402  (first: vlmppi picks MuJoCo's headless GL backend)
-from vlmppi.sim.vehicle import MujocoVehicle  # noqa: E402
-from vlmppi.world import load_scene  # noqa: E402
+import mujoco
+import numpy as np
+from PIL import Image
 
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from PIL import Image  # noqa: E402
+from vlmppi.config import Settings
+from vlmppi.sim.vehicle import MujocoVehicle
+from vlmppi.world import load_scene
 
 
 def render(scene_name: str, out: str, width: int = 960, height: int = 540) -> None:

@@ -15,16 +15,19 @@ RECORD_DIR = Path(os.environ.setdefault("VLMPPI_RECORD__DIR", tempfile.mkdtemp(p
 @pytest.fixture(scope="session")
 def settings():
     from vlmppi.config import Settings
+
     return Settings()
 
 
 @pytest.fixture(scope="session")
 def apartment(settings):
     from vlmppi.world import load_scene
+
     return load_scene("apartment", settings.world.scenes_dir)
 
 
 @pytest.fixture(scope="session")
 def apartment_esdf(settings, apartment):
     from vlmppi.runtime.flight import world_for
+
     return world_for(apartment, settings)

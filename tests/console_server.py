@@ -14,16 +14,33 @@ from fake_vlm import free_port
 
 
 class ConsoleServer:
-    def __init__(self, *args: str, host: str = "127.0.0.1", env: dict | None = None, viser: bool = False,
-                 command: str = "serve"):
+    def __init__(
+        self, *args: str, host: str = "127.0.0.1", env: dict | None = None, viser: bool = False, command: str = "serve"
+    ):
         self.port = free_port()
         self.viser_port = free_port() if viser else 0
         self.host = host
         e = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), **(env or {}))
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "vlmppi.cli", command, "--host", host, "--port", str(self.port),
-             "--viser-port", str(self.viser_port), *args],
-            cwd=ROOT, env=e, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            [
+                sys.executable,
+                "-m",
+                "vlmppi.cli",
+                command,
+                "--host",
+                host,
+                "--port",
+                str(self.port),
+                "--viser-port",
+                str(self.viser_port),
+                *args,
+            ],
+            cwd=ROOT,
+            env=e,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         self.url = f"http://127.0.0.1:{self.port}"
 
     def __enter__(self):
@@ -56,4 +73,7 @@ class ConsoleServer:
             if pred(s):
                 return s
             time.sleep(0.1)
-        raise AssertionError(f"timed out waiting for {what}; last state: { {k: s[k] for k in ('t', 'flight_state', 'mode', 'mode_source', 'speed_mps')} }")
+        raise AssertionError(
+            f"timed out waiting for {what}; last state: "
+            f"{ {k: s[k] for k in ('t', 'flight_state', 'mode', 'mode_source', 'speed_mps')} }"
+        )

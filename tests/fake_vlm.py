@@ -78,22 +78,38 @@ class FakeVlm:
             def do_POST(self):
                 raw = self.rfile.read(int(self.headers.get("Content-Length", 0)))
                 body = json.loads(raw or b"{}")
-                fake.requests.append({"path": self.path, "headers": {k.lower(): v for k, v in self.headers.items()},
-                                      "body": body})
+                fake.requests.append(
+                    {"path": self.path, "headers": {k.lower(): v for k, v in self.headers.items()}, "body": body}
+                )
                 if fake.behaviour == "sleep":
                     time.sleep(fake.sleep_s)
                 if fake.behaviour == "500":
-                    return self._send(500, {"error": {"code": 500, "message": "model overloaded", "status": "INTERNAL"}})
+                    return self._send(
+                        500, {"error": {"code": 500, "message": "model overloaded", "status": "INTERNAL"}}
+                    )
                 text = fake.answer_text()
                 if self.path.endswith("/chat/completions"):
-                    return self._send(200, {
-                        "id": "chatcmpl-fake", "object": "chat.completion", "created": int(time.time()),
-                        "model": body.get("model", "fake"),
-                        "choices": [{"index": 0, "finish_reason": "stop",
-                                     "message": {"role": "assistant", "content": text}}]})
+                    return self._send(
+                        200,
+                        {
+                            "id": "chatcmpl-fake",
+                            "object": "chat.completion",
+                            "created": int(time.time()),
+                            "model": body.get("model", "fake"),
+                            "choices": [
+                                {"index": 0, "finish_reason": "stop", "message": {"role": "assistant", "content": text}}
+                            ],
+                        },
+                    )
                 if ":generateContent" in self.path:
-                    return self._send(200, {"candidates": [{"content": {"role": "model", "parts": [{"text": text}]},
-                                                            "finishReason": "STOP"}]})
+                    return self._send(
+                        200,
+                        {
+                            "candidates": [
+                                {"content": {"role": "model", "parts": [{"text": text}]}, "finishReason": "STOP"}
+                            ]
+                        },
+                    )
                 self._send(404, {"error": {"code": 404, "message": f"no route {self.path}"}})
 
         return H

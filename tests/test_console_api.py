@@ -38,12 +38,31 @@ def test_reads(server):
     scenes = {s["name"] for s in httpx.get(server.url + "/api/scenes").json()}
     assert {"apartment", "office"} <= scenes
     st = server.state()
-    for key in ("flight_state", "mode", "mode_source", "position", "speed_mps", "instruction", "candidates", "selector"):
+    for key in (
+        "flight_state",
+        "mode",
+        "mode_source",
+        "position",
+        "speed_mps",
+        "instruction",
+        "candidates",
+        "selector",
+    ):
         assert key in st
     assert st["flight_state"] == "idle" and len(st["candidates"]) == 6
     spec = httpx.get(server.url + "/openapi.json").json()
-    for path in ("/api/health", "/api/modes", "/api/state", "/api/decisions", "/api/mission/start", "/api/command",
-                 "/api/mode", "/api/modes/{key}", "/api/fpv.jpg", "/stream/fpv"):
+    for path in (
+        "/api/health",
+        "/api/modes",
+        "/api/state",
+        "/api/decisions",
+        "/api/mission/start",
+        "/api/command",
+        "/api/mode",
+        "/api/modes/{key}",
+        "/api/fpv.jpg",
+        "/stream/fpv",
+    ):
         assert path in spec["paths"], path
     assert httpx.get(server.url + "/docs").status_code == 200
 
@@ -98,8 +117,15 @@ def test_a_whole_mission_over_the_api(server):
     # take right_hug off the menu: the selector avoids it
     r = httpx.patch(server.url + "/api/modes/right_hug", json={"enabled": False})
     assert r.status_code == 200 and r.json()["enabled"] is False
-    s = server.wait_for(lambda s: s["selector"]["last_decision"]["t_query"] > s["t"] - 3.0 and s["mode"] != "right_hug"
-                        and s["selector"]["last_decision"]["outcome"] == "ok", 20, "a decision without right_hug")
+    s = server.wait_for(
+        lambda s: (
+            s["selector"]["last_decision"]["t_query"] > s["t"] - 3.0
+            and s["mode"] != "right_hug"
+            and s["selector"]["last_decision"]["outcome"] == "ok"
+        ),
+        20,
+        "a decision without right_hug",
+    )
     assert "right_hug" not in [c["key"] for c in s["candidates"] if c["enabled"]]
     assert httpx.patch(server.url + "/api/modes/right_hug", json={"enabled": True}).status_code == 200
 
@@ -118,20 +144,23 @@ def test_a_whole_mission_over_the_api(server):
     assert decisions and {"t_query", "instruction", "index", "reason", "latency_s", "outcome"} <= set(decisions[0])
 
 
-@pytest.mark.parametrize("method,path,body,status,needle", [
-    ("post", "/api/mode", {"mode": "sideways"}, 422, "unknown mode"),
-    ("post", "/api/mode", {"mode": 7}, 422, "out of range"),
-    ("patch", "/api/modes/sideways", {"enabled": False}, 404, "unknown mode"),
-    ("patch", "/api/modes/left_hug", {"params": {"delta_ref_m": 99}}, 422, "delta_ref_m"),
-    ("patch", "/api/modes/left_hug", {"params": {"flux": 1}}, 422, "unknown parameter"),
-    ("post", "/api/command", {"text": "x" * 10000}, 422, "text"),
-    ("post", "/api/command", {"text": "x" * 600}, 422, "limit is 500"),
-    ("post", "/api/command", {"text": "   "}, 422, "empty"),
-    ("post", "/api/command", {"txt": "hello"}, 422, "text"),
-    ("post", "/api/mission/start", {"scene": "moon"}, 422, "unknown scene"),
-    ("post", "/api/mission/start", {"start": [2.8, -0.4, 0.5]}, 422, "inside an obstacle"),
-    ("post", "/api/mission/start", {"goal": [1, 2]}, 422, "goal"),
-])
+@pytest.mark.parametrize(
+    "method,path,body,status,needle",
+    [
+        ("post", "/api/mode", {"mode": "sideways"}, 422, "unknown mode"),
+        ("post", "/api/mode", {"mode": 7}, 422, "out of range"),
+        ("patch", "/api/modes/sideways", {"enabled": False}, 404, "unknown mode"),
+        ("patch", "/api/modes/left_hug", {"params": {"delta_ref_m": 99}}, 422, "delta_ref_m"),
+        ("patch", "/api/modes/left_hug", {"params": {"flux": 1}}, 422, "unknown parameter"),
+        ("post", "/api/command", {"text": "x" * 10000}, 422, "text"),
+        ("post", "/api/command", {"text": "x" * 600}, 422, "limit is 500"),
+        ("post", "/api/command", {"text": "   "}, 422, "empty"),
+        ("post", "/api/command", {"txt": "hello"}, 422, "text"),
+        ("post", "/api/mission/start", {"scene": "moon"}, 422, "unknown scene"),
+        ("post", "/api/mission/start", {"start": [2.8, -0.4, 0.5]}, 422, "inside an obstacle"),
+        ("post", "/api/mission/start", {"goal": [1, 2]}, 422, "goal"),
+    ],
+)
 def test_bad_input_gets_a_clear_4xx_and_the_flight_goes_on(server, method, path, body, status, needle):
     before = server.state()
     r = getattr(httpx, method)(server.url + path, json=body, timeout=15)
@@ -188,8 +217,10 @@ def test_five_viewers_see_the_same_state_and_clients_vanishing_mid_frame_cost_no
     assert r.status_code == 200 and r.content[:2] == b"\xff\xd8"
 
 
-WS_REQUEST = (b"GET /ws/telemetry HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-              b"Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n")
+WS_REQUEST = (
+    b"GET /ws/telemetry HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+    b"Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n"
+)
 
 
 def vanish_mid_frame(port: int, request: bytes) -> None:
@@ -207,8 +238,10 @@ def vanish_mid_frame(port: int, request: bytes) -> None:
 
 def test_schema_in_shared_is_fresh():
     from vlmppi.server.models import api_schema_text
-    assert (ROOT / "shared" / "api.schema.json").read_text() == api_schema_text(), \
+
+    assert (ROOT / "shared" / "api.schema.json").read_text() == api_schema_text(), (
         "regenerate: vlmppi schema --out shared/api.schema.json"
+    )
 
 
 def test_control_needs_a_token_off_loopback():

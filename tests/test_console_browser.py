@@ -12,8 +12,16 @@ from console_server import ConsoleServer
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 OUT = ROOT / "test-output"
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 if CHROMIUM is None and os.environ.get("CI"):
     raise RuntimeError("CI must install chromium (apt-get install chromium) for the browser test")
@@ -22,6 +30,7 @@ pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not instal
 
 def test_the_console_page_in_chromium(tmp_path):
     from playwright.sync_api import expect, sync_playwright
+
     OUT.mkdir(exist_ok=True)
     # half real time: Chromium rendering the 3D view in software competes for the two cores, and the
     # mission must still be flying when Hold is clicked
@@ -72,10 +81,18 @@ def test_a_replay_in_chromium(tmp_path):
     import json
     import subprocess
     import sys
+
     from playwright.sync_api import expect, sync_playwright
+
     env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), VLMPPI_RECORD__DIR=str(tmp_path))
-    r = subprocess.run([sys.executable, "-m", "vlmppi.cli", "fly", "--prompt", "keep to the left", "--json"], cwd=ROOT,
-                       env=env, capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-m", "vlmppi.cli", "fly", "--prompt", "keep to the left", "--json"],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     record = json.loads(r.stdout.splitlines()[-1])["record"]
     OUT.mkdir(exist_ok=True)
@@ -87,15 +104,18 @@ def test_a_replay_in_chromium(tmp_path):
         def on_ws(ws):
             if ws.url.endswith("/ws/telemetry"):  # not viser's own socket in the 3D view's frame
                 ws.on("framereceived", lambda payload: received.append(json.loads(payload)))
+
         page.on("websocket", on_ws)
         page.goto(server.url + "/")
         expect(page.locator("#connection")).to_have_attribute("data-connected", "true", timeout=15000)
         expect(page.locator("#replay-bar")).to_be_visible()
         for sel in ("#start", "#hold", "#land", "#reset", "#auto", "#instruction", '.mode-btn[data-mode="left_hug"]'):
             expect(page.locator(sel)).to_be_disabled()
-            expect(page.locator(sel)).to_have_attribute("title", "Replay of " + "/".join(record.split("/")[-2:])
-                                                         + ": controls are disabled — this is a recorded flight "
-                                                           "(run vlmppi serve to fly)")
+            expect(page.locator(sel)).to_have_attribute(
+                "title",
+                "Replay of " + "/".join(record.split("/")[-2:]) + ": controls are disabled — this is a recorded flight "
+                "(run vlmppi serve to fly)",
+            )
         expect(page.locator("#replay-note")).to_contain_text("controls are disabled")
         page.wait_for_timeout(1000)  # (sync Playwright delivers events only while it waits)
         assert received and all(m["replay"]["t"] == 0.0 and not m["replay"]["playing"] for m in received)

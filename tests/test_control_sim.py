@@ -38,6 +38,7 @@ def test_pid_step_response_on_the_mujoco_quadrotor(settings, apartment):
 def test_pid_yaw_and_body_frame():
     """Facing +y (yaw 90 deg), a reference ahead in +y is a forward (body x) command."""
     from vlmppi.config import ControlConfig
+
     pid = PidTracker(ControlConfig(ki_pos=0.0, kd_pos=0.0))
     v, r = pid.update(0.0, np.zeros(3), math.pi / 2, hold_reference([0, 1.0, 0], yaw=math.pi / 2), 0.02)
     assert v[0] > 0.5 and abs(v[1]) < 1e-9

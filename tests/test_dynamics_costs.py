@@ -18,7 +18,7 @@ def test_rollout_matches_constant_acceleration_closed_form():
     u = torch.cat([a, torch.tensor([r])]).view(4, 1).expand(4, H).clone()
     p, v, yaw = rollout(x0, u, dt)
     t = torch.arange(1, H + 1) * dt
-    p_exact = x0[0:3, None] + x0[3:6, None] * t + 0.5 * a[:, None] * t ** 2
+    p_exact = x0[0:3, None] + x0[3:6, None] * t + 0.5 * a[:, None] * t**2
     v_exact = x0[3:6, None] + a[:, None] * t
     assert torch.allclose(p, p_exact, atol=1e-5)
     assert torch.allclose(v, v_exact, atol=1e-5)
@@ -48,10 +48,20 @@ def batch(e_lat=0.0, z=1.0, v=(0.0, 0.0, 0.0), d=1.0, gap=None, H=4):
     vx, vy, vz = v
     speed = math.sqrt(vx * vx + vy * vy + vz * vz)
     return costs.RolloutBatch(
-        p=torch.stack([f(0), f(e_lat), f(z)]), v=torch.stack([f(vx), f(vy), f(vz)]), yaw=f(0), d=f(d),
-        gap=f(d - 0.16 if gap is None else gap), e_lat=f(e_lat), e_axis_sq=f(e_lat ** 2 + (z - 1.0) ** 2),
-        speed=f(speed), v_long=f(vx), v_goal=f(vx), dist_goal=f(5.0), fade=f(1.0),
-        t=torch.arange(1, H + 1) * 0.1)
+        p=torch.stack([f(0), f(e_lat), f(z)]),
+        v=torch.stack([f(vx), f(vy), f(vz)]),
+        yaw=f(0),
+        d=f(d),
+        gap=f(d - 0.16 if gap is None else gap),
+        e_lat=f(e_lat),
+        e_axis_sq=f(e_lat**2 + (z - 1.0) ** 2),
+        speed=f(speed),
+        v_long=f(vx),
+        v_goal=f(vx),
+        dist_goal=f(5.0),
+        fade=f(1.0),
+        t=torch.arange(1, H + 1) * 0.1,
+    )
 
 
 def scalar(c):
@@ -85,8 +95,7 @@ def test_hug_minimum_at_its_side_and_barrier_on_the_other(side):
 
 def test_high_fly_tracks_z_ref_and_rewards_progress_early():
     r = batch(z=2.0)
-    z_ref = costs.high_fly_reference(1.0, 2.0, 1.0, torch.full((1, 4), 5.0), r.t, z_ramp_s=0.2,
-                                     descend_radius_m=1.8)
+    z_ref = costs.high_fly_reference(1.0, 2.0, 1.0, torch.full((1, 4), 5.0), r.t, z_ramp_s=0.2, descend_radius_m=1.8)
     assert torch.allclose(z_ref[0, 1:], torch.tensor(2.0))  # reached the cruise altitude after the ramp
     assert z_ref[0, 0] == pytest.approx(1.5)  # halfway up the ramp at t = 0.1 of 0.2 s
     near_goal = costs.high_fly_reference(2.0, 2.4, 1.0, torch.full((1, 4), 0.0), r.t, 0.1, 1.8)
@@ -108,8 +117,9 @@ def test_aggressive_rewards_speed_to_goal_and_allows_a_loose_margin():
 
 @pytest.mark.parametrize("goal_z", [1.0, 2.0])
 def test_axis_deviation_is_the_distance_to_the_start_goal_line(goal_z):
-    m = costs.MissionTensors(start=(0.0, 0.0, 1.0), goal=(4.0, 0.0, goal_z), n_long=(1.0, 0.0, 0.0),
-                             n_lat=(0.0, 1.0, 0.0))
+    m = costs.MissionTensors(
+        start=(0.0, 0.0, 1.0), goal=(4.0, 0.0, goal_z), n_long=(1.0, 0.0, 0.0), n_lat=(0.0, 1.0, 0.0)
+    )
     p = torch.tensor([[-1.0, 1.0, 2.0, 5.0], [0.5, -0.2, 0.0, 1.0], [1.0, 1.3, 2.0, 0.4]])
     line_z = 1.0 + (goal_z - 1.0) * torch.clamp(p[0] / 4.0, 0.0, 1.0)
     expected = p[1] ** 2 + (p[2] - line_z) ** 2
@@ -127,8 +137,8 @@ def test_collisions_catch_thin_walls_and_stay_crashed():
 
 def test_bias_decays_as_gamma_to_the_t(settings, apartment, apartment_esdf):
     from vlmppi.planning.ensemble import MppiEnsemble
-    ens = MppiEnsemble(settings.planning, settings.modes, apartment_esdf, apartment.mission,
-                       settings.vehicle.radius_m)
+
+    ens = MppiEnsemble(settings.planning, settings.modes, apartment_esdf, apartment.mission, settings.vehicle.radius_m)
     g = settings.planning.bias_gamma
     k = 2  # left_hug: mu_bias = (0, +a_lat, 0, 0) in the mission frame; the axis is +x, left is +y
     a_lat = settings.modes.left_hug.bias[1]
@@ -141,6 +151,7 @@ def test_bias_decays_as_gamma_to_the_t(settings, apartment, apartment_esdf):
 def test_optimal_trajectory_path_matches_the_batched_one(settings, apartment, apartment_esdf):
     """The numpy path that rolls out each mode's updated mean agrees with the torch batch functions."""
     from vlmppi.planning.ensemble import MppiEnsemble
+
     ens = MppiEnsemble(settings.planning, settings.modes, apartment_esdf, apartment.mission, settings.vehicle.radius_m)
     x = np.array([0.0, 0.0, 1.0, 0.5, 0.1, 0.0, 0.2])
     for i in range(10):
@@ -164,10 +175,12 @@ def test_batched_guide_equals_each_modes_own_function(settings, order):
     """guides.EnsembleGuide, all modes in one pass, against costs.guide_cost + guide_offset row by row."""
     from vlmppi.modes import MODES
     from vlmppi.planning.guides import EnsembleGuide
+
     K, N, H, dt = len(order), 16, 32, 0.1
     g = torch.Generator().manual_seed(3)
-    m = costs.MissionTensors(start=(0.0, 0.0, 1.0), goal=(6.0, 2.0, 1.5), n_long=(0.948683, 0.316228, 0.0),
-                             n_lat=(-0.316228, 0.948683, 0.0))
+    m = costs.MissionTensors(
+        start=(0.0, 0.0, 1.0), goal=(6.0, 2.0, 1.5), n_long=(0.948683, 0.316228, 0.0), n_lat=(-0.316228, 0.948683, 0.0)
+    )
     p = torch.randn(3, K, N, H, generator=g) * 2.0 + torch.tensor([3.0, 1.0, 1.5]).view(3, 1, 1, 1)
     v = torch.randn(3, K, N, H, generator=g)
     d = torch.rand(K, N, H, generator=g) * 1.5 - 0.2
@@ -175,15 +188,30 @@ def test_batched_guide_equals_each_modes_own_function(settings, order):
     dist = (to_goal * to_goal).sum(0).sqrt()
     dist_h = to_goal[0:2].pow(2).sum(0).sqrt()
     t = torch.arange(1, H + 1) * dt
-    r = costs.RolloutBatch(p=p, v=v, yaw=torch.zeros(K, N, H), d=d, gap=d - 0.16, e_lat=costs.lateral_offset(p, m),
-                           speed=(v * v).sum(0).sqrt(), v_long=v[0] * m.n_long[0] + v[1] * m.n_long[1],
-                           dist_goal=dist, fade=torch.ones(K, N, H), t=t, m=m)
+    r = costs.RolloutBatch(
+        p=p,
+        v=v,
+        yaw=torch.zeros(K, N, H),
+        d=d,
+        gap=d - 0.16,
+        e_lat=costs.lateral_offset(p, m),
+        speed=(v * v).sum(0).sqrt(),
+        v_long=v[0] * m.n_long[0] + v[1] * m.n_long[1],
+        dist_goal=dist,
+        fade=torch.ones(K, N, H),
+        t=t,
+        m=m,
+    )
     keys = [MODES[i].key for i in order]
     params = [getattr(settings.modes, key) for key in keys]
     z_now, z_goal = 1.2, m.goal[2]
-    expected = torch.stack([costs.guide_cost(key, mc, r.row(k), z_now, z_goal, dist_h[k], H * dt)
-                            + costs.guide_offset(key, mc, mc.v_max_mps, t)
-                            for k, (key, mc) in enumerate(zip(keys, params))])
+    expected = torch.stack(
+        [
+            costs.guide_cost(key, mc, r.row(k), z_now, z_goal, dist_h[k], H * dt)
+            + costs.guide_offset(key, mc, mc.v_max_mps, t)
+            for k, (key, mc) in enumerate(zip(keys, params))
+        ]
+    )
     fused = EnsembleGuide(keys, params, [mc.v_max_mps for mc in params], t, H * dt, m)
     assert torch.allclose(fused(r, z_now, z_goal, dist_h), expected, rtol=1e-5, atol=1e-4)
     r.to_goal = to_goal  # the ensemble hands over goal - p; the same result

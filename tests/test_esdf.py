@@ -26,13 +26,16 @@ def rng():
 
 
 def test_box_and_sphere_match_closed_form(tmp_path, settings, rng):
-    path = scene_file(tmp_path, '<geom type="box" size="0.5 0.3 0.4" pos="1 0 1"/>'
-                                '<geom type="sphere" size="0.4" pos="-1 0.5 1"/>')
+    path = scene_file(
+        tmp_path, '<geom type="box" size="0.5 0.3 0.4" pos="1 0 1"/><geom type="sphere" size="0.4" pos="-1 0.5 1"/>'
+    )
     scene = load_scene(str(path), settings.world.scenes_dir, start="0,0,1", goal="2,0,1")
     esdf = build_esdf(scene, voxel=0.05, padding=0.5)
     pts = rng.uniform(esdf.lo + 0.05, esdf.hi - 0.05, size=(2000, 3))
-    exact = np.minimum(box_distance(pts, np.array([1, 0, 1.0]), np.array([0.5, 0.3, 0.4])),
-                       np.linalg.norm(pts - np.array([-1, 0.5, 1.0]), axis=1) - 0.4)
+    exact = np.minimum(
+        box_distance(pts, np.array([1, 0, 1.0]), np.array([0.5, 0.3, 0.4])),
+        np.linalg.norm(pts - np.array([-1, 0.5, 1.0]), axis=1) - 0.4,
+    )
     got = esdf.query_np(pts)
     # trilinear interpolation of an exact field: error bounded by the field's curvature over a voxel
     assert np.abs(got - exact).max() < 0.03
@@ -61,12 +64,14 @@ def test_lookup_is_exact_at_nodes_and_linear_between(tmp_path, settings):
 
 def test_capsule_cylinder_ellipsoid_and_mesh(tmp_path, settings):
     cube = " ".join(f"{x} {y} {z}" for x in (-0.3, 0.3) for y in (-0.3, 0.3) for z in (-0.3, 0.3))
-    path = scene_file(tmp_path,
-                      '<geom type="capsule" size="0.1 0.3" pos="0 2 1"/>'
-                      '<geom type="cylinder" size="0.2 0.3" pos="0 -2 1"/>'
-                      '<geom type="ellipsoid" size="0.3 0.2 0.1" pos="2 2 1"/>'
-                      '<geom type="mesh" mesh="cube" pos="2 -2 1"/>',
-                      asset=f'<mesh name="cube" vertex="{cube}"/>')
+    path = scene_file(
+        tmp_path,
+        '<geom type="capsule" size="0.1 0.3" pos="0 2 1"/>'
+        '<geom type="cylinder" size="0.2 0.3" pos="0 -2 1"/>'
+        '<geom type="ellipsoid" size="0.3 0.2 0.1" pos="2 2 1"/>'
+        '<geom type="mesh" mesh="cube" pos="2 -2 1"/>',
+        asset=f'<mesh name="cube" vertex="{cube}"/>',
+    )
     scene = load_scene(str(path), settings.world.scenes_dir, start="0,0,1", goal="3,0,1")
     esdf = build_esdf(scene, voxel=0.05, padding=0.5)
     q = lambda *p: float(esdf.query_np(np.array([p]))[0])  # noqa: E731

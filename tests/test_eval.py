@@ -28,9 +28,34 @@ def results(tmp_path_factory):
     (d / "short.xml").write_text(SCENE)
     out = d / "results"
     env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"))
-    r = subprocess.run([sys.executable, "-m", "vlmppi.cli", "eval", "--suite", "all", "--trials", "1",
-                        "--workers", "2", "--scene", str(d / "short.xml"), "--start", "0,0,1", "--goal", "4.5,0,1",
-                        "--out", str(out), "--json"], capture_output=True, text=True, env=env, cwd=ROOT, timeout=900)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "vlmppi.cli",
+            "eval",
+            "--suite",
+            "all",
+            "--trials",
+            "1",
+            "--workers",
+            "2",
+            "--scene",
+            str(d / "short.xml"),
+            "--start",
+            "0,0,1",
+            "--goal",
+            "4.5,0,1",
+            "--out",
+            str(out),
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=900,
+    )
     assert r.returncode == 0, r.stderr
     return out, json.loads(r.stdout.strip().splitlines()[-1])
 
@@ -45,9 +70,19 @@ def test_every_file_is_written(results):
     assert summary["modes"]["flights"] == 6 and summary["language"]["flights"] == 6
     assert summary["modes"]["reached"] == 6 and summary["language"]["reached"] == 6
     assert summary["modes"]["collisions"] == summary["language"]["collisions"] == 0
-    for name in ("report.md", "results.json", "table_modes.md", "table_modes.csv", "table_language.md",
-                 "table_language.csv", "topdown_modes.png", "topdown_language.png", "view3d_modes.png",
-                 "view3d_language.png", "fig5_language.png"):
+    for name in (
+        "report.md",
+        "results.json",
+        "table_modes.md",
+        "table_modes.csv",
+        "table_language.md",
+        "table_language.csv",
+        "topdown_modes.png",
+        "topdown_language.png",
+        "view3d_modes.png",
+        "view3d_language.png",
+        "fig5_language.png",
+    ):
         assert (out / name).is_file(), name
     for png in out.glob("*.png"):
         w, h = Image.open(png).size
@@ -60,14 +95,35 @@ def test_every_file_is_written(results):
 def test_table_columns(results):
     out, _ = results
     m = rows(out / "table_modes.csv")
-    assert list(m[0]) == ["mode", "trials", "reached", "path_length_m", "path_length_m_std", "avg_speed_mps",
-                          "avg_speed_mps_std", "mean_lateral_offset_m", "mean_lateral_offset_m_std", "rmse_m"]
+    assert list(m[0]) == [
+        "mode",
+        "trials",
+        "reached",
+        "path_length_m",
+        "path_length_m_std",
+        "avg_speed_mps",
+        "avg_speed_mps_std",
+        "mean_lateral_offset_m",
+        "mean_lateral_offset_m_std",
+        "rmse_m",
+    ]
     lang = rows(out / "table_language.csv")
-    for c in ("selected_intended", "collision_free", "active_time_s", "path_length_m", "latency_s", "p5_clearance_m",
-              "mean_lateral_offset_m", "rmse_m"):
+    for c in (
+        "selected_intended",
+        "collision_free",
+        "active_time_s",
+        "path_length_m",
+        "latency_s",
+        "p5_clearance_m",
+        "mean_lateral_offset_m",
+        "rmse_m",
+    ):
         assert c in lang[0]
-    assert [r["mode"] for r in m] == [r["mode"] for r in lang] == ["shortest", "safe_center", "left_hug", "right_hug",
-                                                                    "high_fly", "aggressive"]
+    assert (
+        [r["mode"] for r in m]
+        == [r["mode"] for r in lang]
+        == ["shortest", "safe_center", "left_hug", "right_hug", "high_fly", "aggressive"]
+    )
     md = (out / "table_language.md").read_text()
     assert "paper: time" in md and "| Aggressive |" in md
 
@@ -77,6 +133,7 @@ def test_numbers_are_recomputed_from_the_raw_tracks(results):
     from vlmppi.config import Settings
     from vlmppi.runtime.flight import world_for
     from vlmppi.world import load_scene
+
     s = Settings()
     scene = load_scene(str(out.parent / "short.xml"), s.world.scenes_dir, start="0,0,1", goal="4.5,0,1")
     esdf = world_for(scene, s)
@@ -104,6 +161,7 @@ def test_numbers_are_recomputed_from_the_raw_tracks(results):
 
 def test_bad_eval_input():
     env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"))
-    r = subprocess.run([sys.executable, "-m", "vlmppi.cli", "eval", "--trials", "0"], capture_output=True, text=True,
-                       env=env, cwd=ROOT)
+    r = subprocess.run(
+        [sys.executable, "-m", "vlmppi.cli", "eval", "--trials", "0"], capture_output=True, text=True, env=env, cwd=ROOT
+    )
     assert r.returncode == 2 and "at least 1" in r.stderr

@@ -28,8 +28,14 @@ def test_ground_one_prompt(tmp_path):
 
 def test_render_scene_picture(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"))
-    r = subprocess.run([sys.executable, "examples/render_scene_picture.py", "office", str(tmp_path / "p.png")],
-                       capture_output=True, text=True, env=env, cwd=ROOT, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "examples/render_scene_picture.py", "office", str(tmp_path / "p.png")],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "p.png").stat().st_size > 10000
 

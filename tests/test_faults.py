@@ -17,10 +17,14 @@ from vlmppi.runtime.records import read_record
 def test_a_10_s_answer_while_the_drone_flies():
     """The drone keeps flying the last mode for the 10 s the answer takes, then switches."""
     with FakeVlm(answer_index=2) as fake:
-        env = {"VLMPPI_GROUNDING__OPENAI__BASE_URL": fake.url + "/v1", "VLMPPI_GROUNDING__OPENAI__API_KEY": "sk-local",
-               "VLMPPI_GROUNDING__TIMEOUT_S": "20", "VLMPPI_GROUNDING__REQUERY_S": "60",
-               # a slow left_hug, so the mission is still flying when the slow answer lands
-               "VLMPPI_MODES__LEFT_HUG__V_MAX_MPS": "0.45"}
+        env = {
+            "VLMPPI_GROUNDING__OPENAI__BASE_URL": fake.url + "/v1",
+            "VLMPPI_GROUNDING__OPENAI__API_KEY": "sk-local",
+            "VLMPPI_GROUNDING__TIMEOUT_S": "20",
+            "VLMPPI_GROUNDING__REQUERY_S": "60",
+            # a slow left_hug, so the mission is still flying when the slow answer lands
+            "VLMPPI_MODES__LEFT_HUG__V_MAX_MPS": "0.45",
+        }
         with ConsoleServer("--selector", "openai", "--time-scale", "1", env=env) as server:
             post = lambda path, body=None: httpx.post(server.url + path, json=body, timeout=15)  # noqa: E731
             assert post("/api/command", {"text": "keep to the left"}).status_code == 200
@@ -57,6 +61,7 @@ def test_sigterm_with_a_viewer_attached_stops_the_console_and_closes_the_record(
     """Stopping the console (SIGTERM, as docker stop does) while a browser holds the MJPEG stream open:
     it exits within seconds and the flight's record is closed with its outcome."""
     import threading
+
     with ConsoleServer("--time-scale", "1") as server:
         assert httpx.post(server.url + "/api/mission/start", json={}, timeout=15).status_code == 200
         record = httpx.get(server.url + "/api/health", timeout=5).json()["record"]
@@ -69,6 +74,7 @@ def test_sigterm_with_a_viewer_attached_stops_the_console_and_closes_the_record(
                         got.append(len(chunk))
             except httpx.HTTPError:
                 pass
+
         threading.Thread(target=viewer, daemon=True).start()
         deadline = time.monotonic() + 10
         while sum(got) < 20000 and time.monotonic() < deadline:

@@ -15,8 +15,9 @@ from vlmppi.world import load_scene
 
 def vlmppi(*args, check=False):
     env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"))
-    out = subprocess.run([sys.executable, "-m", "vlmppi.cli", *args], capture_output=True, text=True, env=env,
-                         cwd=ROOT, timeout=600)
+    out = subprocess.run(
+        [sys.executable, "-m", "vlmppi.cli", *args], capture_output=True, text=True, env=env, cwd=ROOT, timeout=600
+    )
     if check:
         assert out.returncode == 0, out.stderr
     return out
@@ -28,8 +29,11 @@ def test_six_modes_keep_their_signatures(settings, scene_name):
     shows each mode's behaviour (the flight-core issue's list)."""
     scene = load_scene(scene_name, settings.world.scenes_dir)
     table = modes_table(settings, scene, trials=5, workers=2)
-    bad = {k: (r["reached"], r["collisions"]) for k, r in table["modes"].items()
-           if r["reached"] != r["trials"] or r["collisions"]}
+    bad = {
+        k: (r["reached"], r["collisions"])
+        for k, r in table["modes"].items()
+        if r["reached"] != r["trials"] or r["collisions"]
+    }
     assert not bad, f"flights that failed: {bad}"
     failed = [name for name, ok in table["checks"].items() if not ok]
     assert not failed, f"signatures not met: {failed}\n{json.dumps(table['modes'], indent=1)}"
@@ -37,11 +41,32 @@ def test_six_modes_keep_their_signatures(settings, scene_name):
 
 
 def test_fly_json_and_track_csv(tmp_path):
-    out = vlmppi("fly", "--scene", "apartment", "--mode", "left_hug", "--seed", "0", "--json",
-                 "--out", str(tmp_path / "track.csv"), check=True)
+    out = vlmppi(
+        "fly",
+        "--scene",
+        "apartment",
+        "--mode",
+        "left_hug",
+        "--seed",
+        "0",
+        "--json",
+        "--out",
+        str(tmp_path / "track.csv"),
+        check=True,
+    )
     res = json.loads(out.stdout.strip().splitlines()[-1])
-    for key in ("reached_goal", "collided", "time_s", "path_length_m", "avg_speed_mps", "mean_lateral_offset_m",
-                "mean_altitude_m", "min_clearance_m", "p5_clearance_m", "planner_ms_median"):
+    for key in (
+        "reached_goal",
+        "collided",
+        "time_s",
+        "path_length_m",
+        "avg_speed_mps",
+        "mean_lateral_offset_m",
+        "mean_altitude_m",
+        "min_clearance_m",
+        "p5_clearance_m",
+        "planner_ms_median",
+    ):
         assert key in res
     assert res["reached_goal"] and not res["collided"] and res["mean_lateral_offset_m"] > 0.3
     rows = list(csv.DictReader((tmp_path / "track.csv").open()))
@@ -69,8 +94,19 @@ def test_a_users_mjcf_flies(tmp_path):
   </worldbody>
 </mujoco>""")
     for mode in ("shortest", "right_hug"):
-        out = vlmppi("fly", "--scene", str(tmp_path / "hall.xml"), "--start", "0,0,1", "--goal", "6.5,0,1",
-                     "--mode", mode, "--json", check=True)
+        out = vlmppi(
+            "fly",
+            "--scene",
+            str(tmp_path / "hall.xml"),
+            "--start",
+            "0,0,1",
+            "--goal",
+            "6.5,0,1",
+            "--mode",
+            mode,
+            "--json",
+            check=True,
+        )
         res = json.loads(out.stdout.strip().splitlines()[-1])
         assert res["reached_goal"] and not res["collided"], res
         assert res["min_clearance_m"] > 0
@@ -80,16 +116,19 @@ def test_a_users_mjcf_flies(tmp_path):
 MALFORMED = "<mujoco><worldbody><geom type='box' size='1 1'"
 
 
-@pytest.mark.parametrize("args,needle", [
-    (["--scene", "nowhere"], "unknown scene"),
-    (["--scene", "{bad}", "--start", "0,0,1", "--goal", "1,0,1"], "malformed MJCF"),
-    (["--scene", "{nomission}"], "no mission"),
-    (["--start", "2.8,-0.4,0.5"], "inside an obstacle"),
-    (["--goal", "50,0,1"], "outside the map"),
-    (["--start", "1,2"], "three finite numbers"),
-    (["--mode", "9"], "out of range"),
-    (["--mode", "sideways"], "unknown mode"),
-])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--scene", "nowhere"], "unknown scene"),
+        (["--scene", "{bad}", "--start", "0,0,1", "--goal", "1,0,1"], "malformed MJCF"),
+        (["--scene", "{nomission}"], "no mission"),
+        (["--start", "2.8,-0.4,0.5"], "inside an obstacle"),
+        (["--goal", "50,0,1"], "outside the map"),
+        (["--start", "1,2"], "three finite numbers"),
+        (["--mode", "9"], "out of range"),
+        (["--mode", "sideways"], "unknown mode"),
+    ],
+)
 def test_bad_input_is_one_line_and_exit_2(tmp_path, args, needle):
     (tmp_path / "bad.xml").write_text(MALFORMED)
     (tmp_path / "nomission.xml").write_text('<mujoco><worldbody><geom type="box" size="1 1 1"/></worldbody></mujoco>')

@@ -24,8 +24,10 @@ INSTRUCTIONS = LANGUAGE_INSTRUCTIONS  # the evaluation's own: five natural instr
 
 def _fly(job):
     import torch
+
     torch.set_num_threads(1)
     from vlmppi.runtime.flight import fly_language
+
     key, i, text = job
     settings = Settings()
     scene = load_scene("apartment", settings.world.scenes_dir)
@@ -37,6 +39,7 @@ def _fly(job):
 def language_flights():
     jobs = [(k, i, t) for k, texts in INSTRUCTIONS.items() for i, t in enumerate(texts)]
     from vlmppi.runtime.flight import world_for
+
     s = Settings()
     world_for(load_scene("apartment", s.world.scenes_dir), s)
     with ProcessPoolExecutor(max_workers=2) as ex:
@@ -71,8 +74,9 @@ def test_language_flights_keep_the_mode_signatures(language_flights):
 
 def vlmppi(*args, env=None):
     e = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), **(env or {}))
-    return subprocess.run([sys.executable, "-m", "vlmppi.cli", *args], capture_output=True, text=True, env=e,
-                          cwd=ROOT, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "vlmppi.cli", *args], capture_output=True, text=True, env=e, cwd=ROOT, timeout=600
+    )
 
 
 def test_mid_flight_change_switches_within_latency():
@@ -87,15 +91,19 @@ def test_mid_flight_change_switches_within_latency():
 
 
 def colour_present(img: np.ndarray, hex_colour: str, tol: int = 40, min_px: int = 30) -> bool:
-    c = np.array([int(hex_colour[i:i + 2], 16) for i in (1, 3, 5)])
+    c = np.array([int(hex_colour[i : i + 2], 16) for i in (1, 3, 5)])
     return int((np.abs(img.astype(int) - c).max(axis=-1) < tol).sum()) >= min_px
 
 
 @pytest.mark.parametrize("selector,extract", [("openai", openai_image_and_prompt), ("gemini", gemini_image_and_prompt)])
 def test_a_whole_flight_through_a_vlm_client(selector, extract):
     with FakeVlm(answer_index=2) as fake:
-        env = {"VLMPPI_GROUNDING__OPENAI__BASE_URL": fake.url + "/v1", "OPENAI_API_KEY": "sk-local",
-               "VLMPPI_GROUNDING__GEMINI__BASE_URL": fake.url, "GEMINI_API_KEY": "AIza-local"}
+        env = {
+            "VLMPPI_GROUNDING__OPENAI__BASE_URL": fake.url + "/v1",
+            "OPENAI_API_KEY": "sk-local",
+            "VLMPPI_GROUNDING__GEMINI__BASE_URL": fake.url,
+            "GEMINI_API_KEY": "AIza-local",
+        }
         out = vlmppi("fly", "--selector", selector, "--prompt", "keep to the left", "--json", env=env)
         assert out.returncode == 0, out.stderr
         r = json.loads(out.stdout.strip().splitlines()[-1])
@@ -122,6 +130,7 @@ def test_a_failing_server_keeps_the_mode_then_holds_then_recovers():
     from vlmppi.runtime.flight import world_for
     from vlmppi.runtime.mission import MissionLoop
     from vlmppi.sim.vehicle import MujocoVehicle
+
     s = Settings()
     s.grounding.requery_s = 0.5
     s.grounding.max_consecutive_failures = 3
@@ -133,11 +142,16 @@ def test_a_failing_server_keeps_the_mode_then_holds_then_recovers():
         sel = OpenAISelector(s.grounding.openai, timeout_s=2.0)
         g = GroundingScheduler(s.grounding, sel, PinholeCamera.from_config(s.camera))
         r = s.vehicle.radius_m
-        loop = MissionLoop(settings=s, scene=scene, esdf=esdf,
-                           vehicle=MujocoVehicle(scene, s, yaw=heading_to_goal(scene.mission)),
-                           planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r),
-                           grounding=g, query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=9),
-                           instructions=[(0.0, "keep left")])
+        loop = MissionLoop(
+            settings=s,
+            scene=scene,
+            esdf=esdf,
+            vehicle=MujocoVehicle(scene, s, yaw=heading_to_goal(scene.mission)),
+            planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r),
+            grounding=g,
+            query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=9),
+            instructions=[(0.0, "keep left")],
+        )
         while loop.vehicle.state().t < 2.0:
             loop.tick()
         assert loop.mode == 2 and loop.flight_state == "flying"
@@ -161,22 +175,37 @@ def test_a_failing_server_keeps_the_mode_then_holds_then_recovers():
 
 
 def test_ground_cli(tmp_path):
-    out = vlmppi("ground", "--scene", "apartment", "--prompt", "stay on the right", "--overlay",
-                 str(tmp_path / "ov.png"), "--json")
+    out = vlmppi(
+        "ground",
+        "--scene",
+        "apartment",
+        "--prompt",
+        "stay on the right",
+        "--overlay",
+        str(tmp_path / "ov.png"),
+        "--json",
+    )
     assert out.returncode == 0, out.stderr
     r = json.loads(out.stdout.strip().splitlines()[-1])
     assert r["index"] == 3 and r["key"] == "right_hug" and r["reason"] and r["latency_s"] >= 0
     img = np.asarray(Image.open(tmp_path / "ov.png").convert("RGB"))
     assert img.shape == (480, 640, 3) and colour_present(img, MODES[3].colour)
-    out = vlmppi("ground", "--prompt", "go over the boxes", "--prompt", "hurry up", "--prompt", "sing me a song",
-                 "--json")
+    out = vlmppi(
+        "ground", "--prompt", "go over the boxes", "--prompt", "hurry up", "--prompt", "sing me a song", "--json"
+    )
     res = json.loads(out.stdout.strip().splitlines()[-1])
     assert [x["key"] for x in res] == ["high_fly", "aggressive", None]
     assert res[2]["outcome"] == "no_match" and "fits no mode" in res[2]["reason"]
 
 
-@pytest.mark.parametrize("args,needle", [(["--prompt", " "], "empty"), (["--prompt", "x" * 501], "limit is 500"),
-                                         (["--prompt", "hi", "--selector", "gemini"], "GEMINI_API_KEY")])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--prompt", " "], "empty"),
+        (["--prompt", "x" * 501], "limit is 500"),
+        (["--prompt", "hi", "--selector", "gemini"], "GEMINI_API_KEY"),
+    ],
+)
 def test_ground_bad_input(args, needle):
     out = vlmppi("ground", *args, env={"GEMINI_API_KEY": ""})
     assert out.returncode == 2 and needle in out.stderr and len(out.stderr.strip().splitlines()) == 1

@@ -29,8 +29,9 @@ def test_behind_near_and_outside_points_are_dropped():
 
 def test_known_pose_gives_hand_computed_pixels():
     """Drone at (1, 2, 1) facing +y (yaw 90 deg), camera 0.1 m ahead and pitched 30 deg down."""
-    cam = PinholeCamera.from_config(CameraConfig(fx=400, fy=400, cx=320, cy=240, t_bc_m=(0.1, 0.0, 0.0),
-                                                 pitch_deg=30.0))
+    cam = PinholeCamera.from_config(
+        CameraConfig(fx=400, fy=400, cx=320, cy=240, t_bc_m=(0.1, 0.0, 0.0), pitch_deg=30.0)
+    )
     yaw = math.pi / 2
     R_WB = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
     t_WB = np.array([1.0, 2.0, 1.0])
@@ -54,11 +55,14 @@ def test_projection_matches_mujocos_rendering(tmp_path, cam_kw):
     """A red ball rendered by MuJoCo's FPV camera appears where project_to_pixels puts its centre."""
     from vlmppi.sim.vehicle import MujocoVehicle
     from vlmppi.world import load_scene
+
     path = tmp_path / "ball.xml"
-    path.write_text('<mujoco><visual><headlight ambient="0.8 0.8 0.8"/></visual><worldbody>'
-                    '<geom type="plane" size="9 9 .1" rgba=".4 .4 .4 1"/>'
-                    '<geom name="ball" type="sphere" size="0.06" pos="3 0.6 1.1" rgba="1 0 0 1" contype="0" conaffinity="0"/>'
-                    '</worldbody></mujoco>')
+    path.write_text(
+        '<mujoco><visual><headlight ambient="0.8 0.8 0.8"/></visual><worldbody>'
+        '<geom type="plane" size="9 9 .1" rgba=".4 .4 .4 1"/>'
+        '<geom name="ball" type="sphere" size="0.06" pos="3 0.6 1.1" rgba="1 0 0 1" contype="0" conaffinity="0"/>'
+        "</worldbody></mujoco>"
+    )
     settings = Settings(camera=CameraConfig(**cam_kw))
     scene = load_scene(str(path), settings.world.scenes_dir, start="0,0,1.5", goal="4,0,1.5")
     veh = MujocoVehicle(scene, settings, yaw=0.2)

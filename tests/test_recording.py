@@ -20,26 +20,40 @@ from vlmppi.modes import MODES
 from vlmppi.runtime.records import decoder_factories, list_runs, read_record
 from vlmppi.world import load_scene
 
-FOXGLOVE = {"/scene": "foxglove.SceneUpdate", "/candidates": "foxglove.SceneUpdate", "/tf": "foxglove.FrameTransform",
-            "/fpv/calibration": "foxglove.CameraCalibration", "/selector/image": "foxglove.CompressedImage",
-            "/log": "foxglove.Log"}
+FOXGLOVE = {
+    "/scene": "foxglove.SceneUpdate",
+    "/candidates": "foxglove.SceneUpdate",
+    "/tf": "foxglove.FrameTransform",
+    "/fpv/calibration": "foxglove.CameraCalibration",
+    "/selector/image": "foxglove.CompressedImage",
+    "/log": "foxglove.Log",
+}
 
 
 def cli(*args, env=None, timeout=240):
     e = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), **(env or {}))
-    return subprocess.run([sys.executable, "-m", "vlmppi.cli", *args], cwd=ROOT, env=e, capture_output=True,
-                          text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "vlmppi.cli", *args], cwd=ROOT, env=e, capture_output=True, text=True, timeout=timeout
+    )
 
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory, apartment_esdf):
     """A language flight with a mid-flight change, the query overlays drawn, recorded to a known file."""
     from vlmppi.runtime.flight import fly_language
+
     s = Settings()
     scene = load_scene("apartment", s.world.scenes_dir)
     path = tmp_path_factory.mktemp("rec") / "flight.mcap"
-    flight = fly_language(s, scene, [(0.0, "keep to the left"), (4.0, "hug the right wall")], seed=1,
-                          esdf=apartment_esdf, always_render=True, record=path)
+    flight = fly_language(
+        s,
+        scene,
+        [(0.0, "keep to the left"), (4.0, "hug the right wall")],
+        seed=1,
+        esdf=apartment_esdf,
+        always_render=True,
+        record=path,
+    )
     return flight, path
 
 
@@ -88,16 +102,19 @@ def test_every_channel_and_its_count_against_the_flight(recorded):
     ok = [a for a in answers if a["outcome"] == "ok"]
     assert ok[0]["key"] == "left_hug" and ok[-1]["key"] == "right_hug"
     assert all(a["latency_s"] == pytest.approx(2.5) for a in ok)
-    assert all(a["outcome"] == "pending" for a in answers[len(ok):])  # at most the query in flight at the goal
+    assert all(a["outcome"] == "pending" for a in answers[len(ok) :])  # at most the query in flight at the goal
     queries = [m for _, m in msgs["/selector/query"]]
     assert '"keep to the left"' in queries[0]["prompt"] and '"hug the right wall"' in queries[-1]["prompt"]
     jpeg = msgs["/selector/image"][0][1]
     assert jpeg.format == "jpeg" and bytes(jpeg.data[:2]) == b"\xff\xd8"
     cmds = [m for _, m in msgs["/operator/command"]]
-    assert [c["args"]["text"] for c in cmds] == ["keep to the left", "hug the right wall"] and all(c["ok"] for c in cmds)
+    assert [c["args"]["text"] for c in cmds] == ["keep to the left", "hug the right wall"] and all(
+        c["ok"] for c in cmds
+    )
     scene = msgs["/scene"][0][1].entities[0]
     assert len(scene.cubes) + len(scene.cylinders) + len(scene.spheres) + len(scene.triangles) == len(
-        load_scene("apartment", Settings().world.scenes_dir).geoms)
+        load_scene("apartment", Settings().world.scenes_dir).geoms
+    )
     assert len(msgs["/candidates"][0][1].entities[0].lines) == 6
     # log times are the flight's clock: the last telemetry message sits at the flight's duration
     t0 = int(msgs["/scene/info"][0][1]["t0_ns"])
@@ -119,8 +136,13 @@ def test_a_flight_killed_with_sigkill_reads_back_to_its_last_second(tmp_path):
     """A flight paced at real time, killed mid-flight: the file has no footer, yet everything flushed
     (at least every second) reads back, in order, with no gap."""
     env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), VLMPPI_RECORD__DIR=str(tmp_path))
-    proc = subprocess.Popen([sys.executable, "-m", "vlmppi.cli", "fly", "--mode", "safe_center", "--time-scale", "1",
-                             "--json"], cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "vlmppi.cli", "fly", "--mode", "safe_center", "--time-scale", "1", "--json"],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
     deadline = time.monotonic() + 120
     files = []
     while time.monotonic() < deadline and not files:
@@ -207,6 +229,7 @@ def test_a_failing_selector_holds_and_the_record_says_why(tmp_path):
     """N failures in a row bring the hold; the record keeps each failure and the hold's reason."""
     from vlmppi.grounding.selectors.openai_compat import OpenAISelector
     from vlmppi.runtime.flight import fly_language
+
     s = Settings()
     s.grounding.requery_s = 0.5
     s.grounding.max_consecutive_failures = 3
@@ -215,8 +238,13 @@ def test_a_failing_selector_holds_and_the_record_says_why(tmp_path):
     with FakeVlm(behaviour="500") as fake:
         s.grounding.openai.base_url = fake.url + "/v1"
         s.grounding.openai.api_key = "sk-local"
-        f = fly_language(s, scene, [(0.0, "keep left")], selector=OpenAISelector(s.grounding.openai, timeout_s=2.0),
-                         record=tmp_path / "f.mcap")
+        f = fly_language(
+            s,
+            scene,
+            [(0.0, "keep left")],
+            selector=OpenAISelector(s.grounding.openai, timeout_s=2.0),
+            record=tmp_path / "f.mcap",
+        )
     assert f.result.outcome == "timeout"
     rec = read_record(tmp_path / "f.mcap")
     answers = [m for _, m in rec.messages["/selector/answer"]]
@@ -232,6 +260,7 @@ def test_replay_service_timeline(recorded):
     from vlmppi.runtime.replay import ReplayService
     from vlmppi.runtime.service import CommandError
     from vlmppi.server.models import Telemetry
+
     flight, path = recorded
     rs = ReplayService(Settings(), path)
     assert rs.duration_s == pytest.approx(flight.result.track[-1].t, abs=1e-3)
@@ -265,11 +294,14 @@ def test_replay_service_timeline(recorded):
     rs.stop()
 
 
-@pytest.mark.parametrize("args,needle", [
-    (["replay", "/nonexistent/flight.mcap"], "no such flight record"),
-    (["replay", "README.md"], "is not an MCAP file"),
-    (["replay", "README.md", "--speed", "0"], "--speed must be in (0, 64]"),
-])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["replay", "/nonexistent/flight.mcap"], "no such flight record"),
+        (["replay", "README.md"], "is not an MCAP file"),
+        (["replay", "README.md", "--speed", "0"], "--speed must be in (0, 64]"),
+    ],
+)
 def test_replay_bad_input(args, needle):
     r = cli(*args, "--port", "0", "--viser-port", "0", timeout=60)
     assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr

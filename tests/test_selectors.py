@@ -17,15 +17,30 @@ from vlmppi.grounding.selectors.base import Candidates
 from vlmppi.modes import MODES
 
 
-@pytest.mark.parametrize("text,idx", [('{"index": 2, "reason": "left"}', 2), ("```json\n{\"index\": 4}\n```", 4),
-                                      ('Answer: {"index": "1", "reason": "x"} done', 1), ("3", 3),
-                                      ("Mode 5.", 5)])
+@pytest.mark.parametrize(
+    "text,idx",
+    [
+        ('{"index": 2, "reason": "left"}', 2),
+        ('```json\n{"index": 4}\n```', 4),
+        ('Answer: {"index": "1", "reason": "x"} done', 1),
+        ("3", 3),
+        ("Mode 5.", 5),
+    ],
+)
 def test_parser_accepts(text, idx):
     assert parse_choice(text)[0] == idx
 
 
-@pytest.mark.parametrize("text,cause", [("", "unparseable"), ("no idea", "unparseable"), ('{"index": 9}', "out_of_range"),
-                                        ("between 2 and 3", "unparseable"), ('{"index": 1.5}', "unparseable")])
+@pytest.mark.parametrize(
+    "text,cause",
+    [
+        ("", "unparseable"),
+        ("no idea", "unparseable"),
+        ('{"index": 9}', "out_of_range"),
+        ("between 2 and 3", "unparseable"),
+        ('{"index": 1.5}', "unparseable"),
+    ],
+)
 def test_parser_refuses(text, cause):
     with pytest.raises(SelectorError) as e:
         parse_choice(text)
@@ -41,10 +56,14 @@ def test_parser_refuses_an_infeasible_index():
 def test_embedding_matches_the_reference_implementation():
     """Cosines measured with sentence-transformers on the same weights (all-MiniLM-L6-v2)."""
     from vlmppi.grounding.embedding import default_encoder
+
     enc = default_encoder()
-    ref = [("hug the right wall", "keep to the right side", 0.479), ("fly to the goal efficiently",
-            "take the most direct route", 0.518), ("go as fast as you can", "hurry up", 0.472),
-           ("fly higher", "go as fast as you can", 0.351)]
+    ref = [
+        ("hug the right wall", "keep to the right side", 0.479),
+        ("fly to the goal efficiently", "take the most direct route", 0.518),
+        ("go as fast as you can", "hurry up", 0.472),
+        ("fly higher", "go as fast as you can", 0.351),
+    ]
     for a, b, cos in ref:
         e = enc.encode([a, b])
         assert float(e[0] @ e[1]) == pytest.approx(cos, abs=0.005)
@@ -53,12 +72,14 @@ def test_embedding_matches_the_reference_implementation():
 @pytest.fixture(scope="module")
 def offline():
     from vlmppi.grounding.selectors.offline import OfflineSelector
+
     return OfflineSelector(OfflineSelectorConfig())
 
 
 def test_offline_paraphrase_accuracy(offline):
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from offline_selector_accuracy import accuracy
+
     phrases = yaml.safe_load((ROOT / "benchmarks" / "paraphrases.yaml").read_text())
     assert all(len(v) >= 10 for v in phrases.values()) and set(phrases) == {m.key for m in MODES}
     res = accuracy(offline, phrases)
@@ -82,9 +103,14 @@ def fake_candidates(feasible=(True,) * 6, lateral=(0.0, 0.1, 0.8, -0.8, 0.0, 0.0
         s[k, :, 1] = lateral[k] * t
         s[k, :, 2] = 1.0 + (1.0 * t if k == 4 else 0.0)
         s[k, :, 3] = 1.6 if k == 5 else 1.0
-    return Candidates(states=s, feasible=np.array(feasible), min_gap=np.array([0.2, 0.6, 0.3, 0.3, 0.4, 0.1]),
-                      mission_start=np.array([0.0, 0.0, 1.0]), n_lat=np.array([0.0, 1.0, 0.0]),
-                      n_long=np.array([1.0, 0.0, 0.0]))
+    return Candidates(
+        states=s,
+        feasible=np.array(feasible),
+        min_gap=np.array([0.2, 0.6, 0.3, 0.3, 0.4, 0.1]),
+        mission_start=np.array([0.0, 0.0, 1.0]),
+        n_lat=np.array([0.0, 1.0, 0.0]),
+        n_long=np.array([1.0, 0.0, 0.0]),
+    )
 
 
 def test_offline_checks_the_geometry(offline):
@@ -116,17 +142,22 @@ def a_jpeg():
 
 def openai_selector(url, **kw):
     from vlmppi.grounding.selectors.openai_compat import OpenAISelector
-    return OpenAISelector(OpenAISelectorConfig(base_url=url + "/v1", model="fake-vl", api_key="sk-local", **kw),
-                          timeout_s=kw.pop("timeout_s", 1.0) if "timeout_s" in kw else 1.0)
+
+    return OpenAISelector(
+        OpenAISelectorConfig(base_url=url + "/v1", model="fake-vl", api_key="sk-local", **kw),
+        timeout_s=kw.pop("timeout_s", 1.0) if "timeout_s" in kw else 1.0,
+    )
 
 
 def gemini_selector(url):
     from vlmppi.grounding.selectors.gemini import GeminiSelector
+
     return GeminiSelector(GeminiSelectorConfig(base_url=url, api_key="AIza-local"), timeout_s=1.0)
 
 
-@pytest.mark.parametrize("make,extract", [(openai_selector, openai_image_and_prompt),
-                                          (gemini_selector, gemini_image_and_prompt)])
+@pytest.mark.parametrize(
+    "make,extract", [(openai_selector, openai_image_and_prompt), (gemini_selector, gemini_image_and_prompt)]
+)
 def test_vlm_clients_round_trip(make, extract):
     with FakeVlm(answer_index=3) as fake:
         sel = make(fake.url)
@@ -158,8 +189,16 @@ def test_gemini_request_shape():
 
 
 @pytest.mark.parametrize("make", [openai_selector, gemini_selector])
-@pytest.mark.parametrize("behaviour,cause", [("sleep", "timeout"), ("500", "http"), ("garbage", "unparseable"),
-                                             ("out_of_range", "out_of_range"), ("empty", "unparseable")])
+@pytest.mark.parametrize(
+    "behaviour,cause",
+    [
+        ("sleep", "timeout"),
+        ("500", "http"),
+        ("garbage", "unparseable"),
+        ("out_of_range", "out_of_range"),
+        ("empty", "unparseable"),
+    ],
+)
 def test_vlm_failures_are_reported_with_their_cause(make, behaviour, cause):
     with FakeVlm(behaviour=behaviour, sleep_s=2.0) as fake:
         with pytest.raises(SelectorError) as e:
@@ -171,12 +210,16 @@ def test_vlm_failures_are_reported_with_their_cause(make, behaviour, cause):
 @pytest.mark.parametrize("behaviour,idx", [("fenced", 2), ("digit", 4)])
 def test_openai_tolerant_parser(behaviour, idx):
     with FakeVlm(behaviour=behaviour, answer_index=idx) as fake:
-        assert openai_selector(fake.url, structured_output=False).select(a_jpeg(), "x", fake_candidates(), "p").index == idx
+        assert (
+            openai_selector(fake.url, structured_output=False).select(a_jpeg(), "x", fake_candidates(), "p").index
+            == idx
+        )
 
 
 @pytest.mark.parametrize("make", [openai_selector, gemini_selector])
 def test_connection_refused(make):
     from fake_vlm import free_port
+
     with pytest.raises(SelectorError) as e:
         make(f"http://127.0.0.1:{free_port()}").select(a_jpeg(), "x", fake_candidates(), "p")
     assert e.value.cause == "connection"
@@ -185,6 +228,7 @@ def test_connection_refused(make):
 def test_missing_keys_fail_at_start_up(monkeypatch):
     from vlmppi.config import Settings
     from vlmppi.grounding.selectors import make_selector
+
     monkeypatch.delenv("OPENAI_API_KEY", raising=False)
     monkeypatch.delenv("GEMINI_API_KEY", raising=False)
     for name, env in (("openai", "OPENAI_API_KEY"), ("gemini", "GEMINI_API_KEY")):

@@ -28,6 +28,7 @@ def _time_steps(planners: list[MppiEnsemble], x: np.ndarray, iterations: int, wa
 
 def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool = True) -> dict:
     from .runtime.flight import fly_mode, world_for
+
     settings = Settings()
     scene = load_scene(scene_name, settings.world.scenes_dir)
     esdf = world_for(scene, settings)
@@ -36,8 +37,9 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
     K = len(MODES)
 
     def ens(n, h, modes=None):
-        return MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, modes=modes,
-                            num_samples=n, horizon=h)
+        return MppiEnsemble(
+            settings.planning, settings.modes, esdf, scene.mission, r, modes=modes, num_samples=n, horizon=h
+        )
 
     N, H = settings.planning.num_samples, settings.planning.horizon
     paper = _time_steps([ens(N, H)], x, iterations)
@@ -45,11 +47,17 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
     large = _time_steps([ens(1024, 64)], x, max(30, iterations // 4), warmup=5)
     med = statistics.median
     res = {
-        "paper_size": {"shape": [K, N, H], "median_ms": round(med(paper), 3),
-                       "p90_ms": round(float(np.percentile(paper, 90)), 3),
-                       "state_steps_per_s": round(K * N * H / (med(paper) / 1e3))},
-        "large": {"shape": [K, 1024, 64], "median_ms": round(med(large), 3),
-                  "state_steps_per_s": round(K * 1024 * 64 / (med(large) / 1e3))},
+        "paper_size": {
+            "shape": [K, N, H],
+            "median_ms": round(med(paper), 3),
+            "p90_ms": round(float(np.percentile(paper, 90)), 3),
+            "state_steps_per_s": round(K * N * H / (med(paper) / 1e3)),
+        },
+        "large": {
+            "shape": [K, 1024, 64],
+            "median_ms": round(med(large), 3),
+            "state_steps_per_s": round(K * 1024 * 64 / (med(large) / 1e3)),
+        },
         "separate": {"median_ms": round(med(separate), 3)},
         "separate_over_batched": round(med(separate) / med(paper), 2),
         "torch_threads": torch.get_num_threads(),
@@ -60,7 +68,11 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
         f = fly_mode(settings, scene, 1, seed=0, esdf=esdf)  # safe_center: the longest of the modes
         wall = time.perf_counter() - t0
         sim = f.summary["time_s"]
-        res["flight"] = {"mode": "safe_center", "sim_s": sim, "wall_s": round(wall, 3),
-                         "realtime_factor": round(sim / wall, 2),
-                         "wall_s_per_15s_sim": round(15.0 * wall / sim, 3)}
+        res["flight"] = {
+            "mode": "safe_center",
+            "sim_s": sim,
+            "wall_s": round(wall, 3),
+            "realtime_factor": round(sim / wall, 2),
+            "wall_s_per_15s_sim": round(15.0 * wall / sim, 3),
+        }
     return res

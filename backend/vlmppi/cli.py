@@ -28,6 +28,7 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
 def _load(args):
     from .config import Settings
     from .world.scene import load_scene
+
     settings = _apply_args(Settings(), args)
     scene = load_scene(args.scene, settings.world.scenes_dir, start=args.start, goal=args.goal)
     return settings, scene
@@ -48,6 +49,7 @@ def cmd_fly(args) -> int:
     from .grounding.selectors import SelectorError, make_selector
     from .modes import resolve_mode
     from .runtime.flight import fly_language, fly_mode, world_for, write_track_csv
+
     language = args.prompt is not None or bool(args.at)
     if language and args.mode is not None:
         raise UsageError("give either --mode (MPPI alone) or --prompt/--at (language-conditioned), not both")
@@ -65,8 +67,9 @@ def cmd_fly(args) -> int:
         try:
             selector = make_selector(settings)
             esdf = world_for(scene, settings)
-            flight = fly_language(settings, scene, instructions, selector=selector, seed=args.seed, esdf=esdf,
-                                  time_scale=args.time_scale)
+            flight = fly_language(
+                settings, scene, instructions, selector=selector, seed=args.seed, esdf=esdf, time_scale=args.time_scale
+            )
         except (InstructionError, SelectorError) as e:
             raise UsageError(str(e)) from None
         out = {"scene": scene.name, "selector": selector.name, "seed": args.seed, **flight.summary}
@@ -89,6 +92,7 @@ def cmd_ground(args) -> int:
     from .grounding.scheduler import InstructionError
     from .grounding.selectors import SelectorError
     from .runtime.ground import ground
+
     settings, scene = _load(args)
     try:
         res = ground(settings, scene, args.prompt, overlay_path=args.overlay, seed=args.seed)
@@ -104,21 +108,29 @@ def cmd_ground(args) -> int:
 
 
 def cmd_serve(args) -> int:
+    from .config import Settings
     from .grounding.selectors import SelectorError
     from .runtime.service import MissionService
     from .server.app import create_app, is_loopback
-    from .config import Settings
+
     settings = Settings()
     _apply_args(settings, args)
     try:
-        service = MissionService(settings, scene=args.scene, start=args.start, goal=args.goal,
-                                 selector=args.selector, time_scale=args.time_scale)
+        service = MissionService(
+            settings,
+            scene=args.scene,
+            start=args.start,
+            goal=args.goal,
+            selector=args.selector,
+            time_scale=args.time_scale,
+        )
     except SelectorError as e:
         raise UsageError(str(e)) from None
     viser_port = None
     bridge = None
     if args.viser_port:
         from .server.viser_bridge import ViserBridge
+
         bridge = ViserBridge(service, host=args.host, port=args.viser_port)
         viser_port = args.viser_port
     app = create_app(service, host=args.host, viser_port=viser_port)
@@ -126,17 +138,25 @@ def cmd_serve(args) -> int:
     if bridge:
         bridge.start()
     if not is_loopback(args.host) and not os.environ.get("VLMPPI_TOKEN"):
-        print("vlmppi serve: warning: bound to a non-loopback address without VLMPPI_TOKEN: control is disabled, "
-              "clients can only watch", file=sys.stderr)
-    print(f"vlmppi console: http://{args.host}:{args.port}/  (3D view: "
-          f"{'http://%s:%d/' % (args.host, viser_port) if viser_port else 'off'}; API docs: /docs)", flush=True)
+        print(
+            "vlmppi serve: warning: bound to a non-loopback address without VLMPPI_TOKEN: control is disabled, "
+            "clients can only watch",
+            file=sys.stderr,
+        )
+    print(
+        f"vlmppi console: http://{args.host}:{args.port}/  (3D view: "
+        f"{f'http://{args.host}:{viser_port}/' if viser_port else 'off'}; API docs: /docs)",
+        flush=True,
+    )
     return _run_console(app, args, service, bridge)
 
 
 def _run_console(app, args, service, bridge) -> int:
     """uvicorn until Ctrl-C or SIGTERM, then the 3D view and the service stop (the flight record is closed)."""
     import signal
+
     import uvicorn
+
     # uvicorn re-raises SIGTERM once it has shut down; as SystemExit it ends through the `finally` below
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
 
@@ -158,6 +178,7 @@ def _run_console(app, args, service, bridge) -> int:
 def cmd_runs(args) -> int:
     from .config import Settings
     from .runtime.records import list_runs
+
     root = Path(args.dir) if args.dir else Settings().record.dir
     runs = list_runs(root)
     if args.json:
@@ -168,8 +189,10 @@ def cmd_runs(args) -> int:
         return 0
     print(f"{'record':<58} {'scene':<10} {'started':<19} {'duration':>8}  {'outcome':<12} modes")
     for r in runs:
-        print(f"{r['path']:<58} {r['scene']:<10} {r['started']:<19} {r['duration_s']:>7.1f}s  {r['outcome']:<12} "
-              f"{', '.join(r['modes'])}")
+        print(
+            f"{r['path']:<58} {r['scene']:<10} {r['started']:<19} {r['duration_s']:>7.1f}s  {r['outcome']:<12} "
+            f"{', '.join(r['modes'])}"
+        )
     return 0
 
 
@@ -178,6 +201,7 @@ def cmd_replay(args) -> int:
     from .runtime.records import RecordError
     from .runtime.replay import ReplayService
     from .server.app import create_app
+
     if args.speed <= 0 or args.speed > 64:
         raise UsageError(f"--speed must be in (0, 64], got {args.speed}")
     try:
@@ -187,6 +211,7 @@ def cmd_replay(args) -> int:
     bridge = None
     if args.viser_port:
         from .server.viser_bridge import ViserBridge
+
         bridge = ViserBridge(service, host=args.host, port=args.viser_port)
     app = create_app(service, host=args.host, viser_port=args.viser_port or None)
     service.start_thread()
@@ -198,6 +223,7 @@ def cmd_replay(args) -> int:
 
 def cmd_schema(args) -> int:
     from .server.models import api_schema_text
+
     text = api_schema_text()
     if args.out:
         Path(args.out).write_text(text)
@@ -208,24 +234,31 @@ def cmd_schema(args) -> int:
 
 def cmd_eval(args) -> int:
     from .eval.suite import run_eval
+
     settings, scene = _load(args)
     if args.trials < 1:
         raise UsageError("--trials must be at least 1")
     from .modes import resolve_mode
+
     try:
         modes = [resolve_mode(m).key for m in args.modes.split(",")] if args.modes else None
     except ValueError as e:
         raise UsageError(str(e)) from None
-    res = run_eval(settings, scene, args.suite, args.trials, args.workers, Path(args.out), progress=not args.json,
-                   modes=modes)
-    summary = {"out": str(Path(args.out).resolve()), "wall_s": res["wall_s"],
-               **{s: {k: v for k, v in d.items() if k != "rows"} for s, d in res["suites"].items()}}
+    res = run_eval(
+        settings, scene, args.suite, args.trials, args.workers, Path(args.out), progress=not args.json, modes=modes
+    )
+    summary = {
+        "out": str(Path(args.out).resolve()),
+        "wall_s": res["wall_s"],
+        **{s: {k: v for k, v in d.items() if k != "rows"} for s, d in res["suites"].items()},
+    }
     print(json.dumps(summary) if args.json else f"wrote {Path(args.out) / 'report.md'} ({json.dumps(summary)})")
     return 0
 
 
 def cmd_bench(args) -> int:
     from .bench import run_bench
+
     res = run_bench(iterations=args.iterations, scene_name=args.scene, flight=not args.no_flight)
     if args.json:
         print(json.dumps(res))
@@ -236,24 +269,27 @@ def cmd_bench(args) -> int:
 
 def cmd_table(args) -> int:
     from .eval.modes_table import modes_table
+
     settings, scene = _load(args)
     from .modes import resolve_mode
+
     try:
         modes = [resolve_mode(m).index for m in args.modes.split(",")] if args.modes else None
     except ValueError as e:
         raise UsageError(str(e)) from None
-    table = modes_table(settings, scene, trials=args.trials, workers=args.workers, modes=modes,
-                        progress=not args.json)
+    table = modes_table(settings, scene, trials=args.trials, workers=args.workers, modes=modes, progress=not args.json)
     if args.json:
         print(json.dumps(table))
     else:
         from .eval.modes_table import format_table
+
         print(format_table(table))
     return 0 if table["all_reached"] else 1
 
 
 def cmd_config(args) -> int:
     from .config import MACHINE_PATHS, Settings, settings_yaml
+
     skip = frozenset() if args.machine_paths else MACHINE_PATHS
     print("# vlmppi settings (generated by `vlmppi config`). Override any value with VLMPPI_<SECTION>__<NAME>.")
     print(settings_yaml(Settings(), skip))
@@ -269,8 +305,14 @@ def build_parser() -> argparse.ArgumentParser:
     _scene_args(f)
     f.add_argument("--mode", help="mode key or index 0-5 (default shortest), flown by MPPI alone")
     f.add_argument("--prompt", help="fly language-conditioned from this instruction")
-    f.add_argument("--at", nargs=2, action="append", default=[], metavar=("T", "TEXT"),
-                   help="at sim time T seconds, give the selector a new instruction (repeatable)")
+    f.add_argument(
+        "--at",
+        nargs=2,
+        action="append",
+        default=[],
+        metavar=("T", "TEXT"),
+        help="at sim time T seconds, give the selector a new instruction (repeatable)",
+    )
     f.add_argument("--selector", choices=["offline", "openai", "gemini"])
     f.add_argument("--latency", type=float, help="the offline selector's synthetic latency, seconds")
     f.add_argument("--seed", type=int, default=0)
@@ -278,8 +320,12 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--out", help="write the flown track as CSV")
     f.add_argument("--json", action="store_true", help="last stdout line is one JSON object")
     f.add_argument("--no-record", action="store_true", help="do not write the flight record (MCAP)")
-    f.add_argument("--time-scale", type=float, default=0.0, help="pace to this multiple of real time; 0 (default) "
-                                                                  "flies as fast as the CPU allows")
+    f.add_argument(
+        "--time-scale",
+        type=float,
+        default=0.0,
+        help="pace to this multiple of real time; 0 (default) flies as fast as the CPU allows",
+    )
     f.set_defaults(fn=cmd_fly)
 
     g = sub.add_parser("ground", help="plan the candidates at the start, draw the overlay, ask the selector")
@@ -354,6 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from .world.scene import SceneError
+
     ap = build_parser()
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
@@ -370,8 +417,10 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as e:  # a bug, not bad input: one line, the traceback with --verbose
         if args.verbose:
             raise
-        print(f"vlmppi {args.cmd}: internal error: {type(e).__name__}: {e} (run with -v for the traceback)",
-              file=sys.stderr)
+        print(
+            f"vlmppi {args.cmd}: internal error: {type(e).__name__}: {e} (run with -v for the traceback)",
+            file=sys.stderr,
+        )
         return 1
 
 

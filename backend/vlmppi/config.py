@@ -13,8 +13,7 @@ from typing import Literal
 
 import yaml
 from pydantic import BaseModel, Field
-from pydantic_settings import (BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict,
-                               YamlConfigSettingsSource)
+from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict, YamlConfigSettingsSource
 
 from . import REPO_ROOT
 
@@ -32,6 +31,7 @@ class RatesConfig(BaseModel):
 
 class FlightControllerConfig(BaseModel):
     """The controller inside the sim: body-frame velocity -> attitude -> body rates -> thrusts."""
+
     k_vel: float = Field(4.0, gt=0, description="velocity error -> acceleration [1/s]")
     a_max_xy_mps2: float = Field(5.0, gt=0)
     a_max_z_mps2: float = Field(5.0, gt=0)
@@ -59,7 +59,9 @@ class WorldConfig(BaseModel):
 
 
 class CollisionConfig(BaseModel):
-    hit_cost: float = Field(1.0e4, gt=0, description="J_coll per step at or after the drone's radius first reaches an obstacle")
+    hit_cost: float = Field(
+        1.0e4, gt=0, description="J_coll per step at or after the drone's radius first reaches an obstacle"
+    )
     eps_nom_m: float = Field(0.15, ge=0, description="nominal safety gap beyond the radius")
     w_margin: float = Field(400.0, ge=0, description="weight of the nominal-margin violation (squared)")
     feasible_clearance_m: float = Field(0.0, description="min gap for a candidate to count feasible")
@@ -67,13 +69,16 @@ class CollisionConfig(BaseModel):
 
 class NavConfig(BaseModel):
     """J_nav: progress to the goal, speed limit, heading; shared by all modes."""
+
     w_goal: float = Field(2.0, ge=0, description="per-step distance-to-goal weight")
     w_terminal: float = Field(10.0, ge=0, description="terminal distance-to-goal weight")
     w_speed: float = Field(100.0, ge=0, description="weight of (|v| - v_max)_+^2")
     w_yaw: float = Field(1.0, ge=0, description="heading towards the goal, 1 - cos(yaw error)")
     w_ctrl: float = Field(0.05, ge=0, description="scale of 1/2 u^T Sigma^-1 u")
     w_arrive: float = Field(2.0, ge=0, description="weight of (1 - phi) |v|^2: arrive slowly inside the slow radius")
-    slow_radius_m: float = Field(1.5, gt=0, description="J_guide fades to zero inside this horizontal distance to the goal")
+    slow_radius_m: float = Field(
+        1.5, gt=0, description="J_guide fades to zero inside this horizontal distance to the goal"
+    )
 
 
 class ShortestParams(BaseModel):
@@ -97,7 +102,9 @@ class HighFlyParams(BaseModel):
     w_z: float = Field(8.0, ge=0, le=100)
     z_ref_m: float = Field(2.35, gt=0, le=10, description="cruise altitude")
     z_ramp_s: float = Field(1.5, gt=0, description="z_ref(t) reaches the cruise altitude this far into the horizon")
-    descend_radius_m: float = Field(1.8, ge=0, description="horizontal distance to the goal where z_ref returns to the goal's altitude")
+    descend_radius_m: float = Field(
+        1.8, ge=0, description="horizontal distance to the goal where z_ref returns to the goal's altitude"
+    )
     alpha0: float = Field(3.0, ge=0, le=100, description="forward reward at t=0")
     alpha_decay: float = Field(0.95, gt=0, le=1, description="alpha(t) = alpha0 * alpha_decay^t")
     eta_max: float = Field(1.5, ge=0, le=100, description="eta(t) = eta_max * t / H")
@@ -172,7 +179,12 @@ class ControlConfig(BaseModel):
     ki_pos: float = Field(0.1, ge=0)
     kd_pos: float = Field(0.05, ge=0)
     kp_yaw: float = Field(2.0, ge=0)
-    lookahead_s: float = Field(0.25, ge=0, description="velocity feed-forward taken this far ahead: about 1/k_vel of the flight controller, to cancel its lag")
+    lookahead_s: float = Field(
+        0.25,
+        ge=0,
+        description="velocity feed-forward taken this far ahead: about 1/k_vel of the flight controller, "
+        "to cancel its lag",
+    )
     v_cmd_max_mps: float = Field(3.0, gt=0)
     yaw_rate_max_rps: float = Field(1.5, gt=0)
     integral_limit_m_s: float = Field(0.5, ge=0)
@@ -186,6 +198,7 @@ class MissionConfig(BaseModel):
 
 class CameraConfig(BaseModel):
     """The FPV camera: pinhole intrinsics and the body -> camera extrinsics (paper III-C)."""
+
     width: int = Field(640, ge=16, le=4096)
     height: int = Field(480, ge=16, le=4096)
     fx: float = Field(380.0, gt=0, description="focal length, pixels")
@@ -205,7 +218,9 @@ class OfflineSelectorConfig(BaseModel):
 
 
 class OpenAISelectorConfig(BaseModel):
-    base_url: str = Field("https://api.openai.com/v1", description="any OpenAI-compatible server: vLLM, Ollama, llama.cpp")
+    base_url: str = Field(
+        "https://api.openai.com/v1", description="any OpenAI-compatible server: vLLM, Ollama, llama.cpp"
+    )
     model: str = "gpt-4o-mini"
     api_key: str | None = Field(None, description="or OPENAI_API_KEY; a local server may take any value")
     structured_output: bool = Field(True, description="ask for a JSON schema; off for servers that reject it")
@@ -226,7 +241,9 @@ class GroundingConfig(BaseModel):
     max_consecutive_failures: int = Field(3, ge=1, description="then the vehicle holds position")
     instruction_max_chars: int = Field(500, ge=1)
     latency_prior_s: float = Field(2.5, ge=0, description="latency estimate before any answer was measured")
-    query_iterations: int = Field(8, ge=1, description="MPPI iterations planning the candidates from the predicted state")
+    query_iterations: int = Field(
+        8, ge=1, description="MPPI iterations planning the candidates from the predicted state"
+    )
     offline: OfflineSelectorConfig = OfflineSelectorConfig()
     openai: OpenAISelectorConfig = OpenAISelectorConfig()
     gemini: GeminiSelectorConfig = GeminiSelectorConfig()
@@ -234,8 +251,11 @@ class GroundingConfig(BaseModel):
 
 class RecordConfig(BaseModel):
     """Flight records: one MCAP file per flight (fly, serve, eval), Foxglove schemas, crash-safe."""
+
     enabled: bool = Field(True, description="record every flight; `--no-record` turns it off for one command")
-    dir: Path = Field(Path("runs"), description="run folders runs/<time>-<scene>/ go here (relative: to the working directory)")
+    dir: Path = Field(
+        Path("runs"), description="run folders runs/<time>-<scene>/ go here (relative: to the working directory)"
+    )
     flush_s: float = Field(1.0, gt=0, le=1.0, description="close the open chunk and flush the file this often")
     jpeg_quality: int = Field(80, ge=10, le=100, description="query overlays encoded for the record")
 
@@ -256,9 +276,14 @@ class Settings(BaseSettings):
     record: RecordConfig = RecordConfig()
 
     @classmethod
-    def settings_customise_sources(cls, settings_cls: type[BaseSettings], init_settings: PydanticBaseSettingsSource,
-                                   env_settings: PydanticBaseSettingsSource, dotenv_settings: PydanticBaseSettingsSource,
-                                   file_secret_settings: PydanticBaseSettingsSource):
+    def settings_customise_sources(
+        cls,
+        settings_cls: type[BaseSettings],
+        init_settings: PydanticBaseSettingsSource,
+        env_settings: PydanticBaseSettingsSource,
+        dotenv_settings: PydanticBaseSettingsSource,
+        file_secret_settings: PydanticBaseSettingsSource,
+    ):
         path = Path(os.environ.get("VLMPPI_CONFIG", REPO_ROOT / "config" / "default.yaml"))
         sources = [init_settings, env_settings]
         if path.is_file():

@@ -16,18 +16,19 @@ class Mode:
 
 
 MODES: tuple[Mode, ...] = (
-    Mode(0, "shortest", "Shortest", "#1f77ff", "blue",
-         "the most direct route to the goal along the mission axis"),
-    Mode(1, "safe_center", "Safe Center", "#22cc44", "green",
-         "stays centred in free space, as far from obstacles as it can"),
-    Mode(2, "left_hug", "Left Hug", "#ffd400", "yellow",
-         "keeps to the left side, following the left wall"),
-    Mode(3, "right_hug", "Right Hug", "#ff00ff", "magenta",
-         "keeps to the right side, following the right wall"),
-    Mode(4, "high_fly", "High Fly", "#00e5ff", "cyan",
-         "climbs and flies high, passing over low obstacles"),
-    Mode(5, "aggressive", "Aggressive", "#ff3b1f", "red",
-         "the fastest flight, with tighter safety margins"),
+    Mode(0, "shortest", "Shortest", "#1f77ff", "blue", "the most direct route to the goal along the mission axis"),
+    Mode(
+        1,
+        "safe_center",
+        "Safe Center",
+        "#22cc44",
+        "green",
+        "stays centred in free space, as far from obstacles as it can",
+    ),
+    Mode(2, "left_hug", "Left Hug", "#ffd400", "yellow", "keeps to the left side, following the left wall"),
+    Mode(3, "right_hug", "Right Hug", "#ff00ff", "magenta", "keeps to the right side, following the right wall"),
+    Mode(4, "high_fly", "High Fly", "#00e5ff", "cyan", "climbs and flies high, passing over low obstacles"),
+    Mode(5, "aggressive", "Aggressive", "#ff3b1f", "red", "the fastest flight, with tighter safety margins"),
 )
 
 KEYS: tuple[str, ...] = tuple(m.key for m in MODES)

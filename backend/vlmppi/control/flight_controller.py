@@ -25,8 +25,14 @@ def yaw_of(R: np.ndarray) -> float:
 
 
 class FlightController:
-    def __init__(self, cfg: FlightControllerConfig, mass_kg: float, inertia: np.ndarray, mixing: np.ndarray,
-                 max_thrust_per_rotor_n: float):
+    def __init__(
+        self,
+        cfg: FlightControllerConfig,
+        mass_kg: float,
+        inertia: np.ndarray,
+        mixing: np.ndarray,
+        max_thrust_per_rotor_n: float,
+    ):
         self.cfg = cfg
         self.m = mass_kg
         self.J = np.asarray(inertia, dtype=float)
@@ -37,8 +43,15 @@ class FlightController:
     def reset(self) -> None:
         self.yaw_sp = None
 
-    def thrusts(self, R: np.ndarray, omega_body: np.ndarray, v_world: np.ndarray, v_cmd_body: np.ndarray,
-                yaw_rate_cmd: float, dt: float) -> np.ndarray:
+    def thrusts(
+        self,
+        R: np.ndarray,
+        omega_body: np.ndarray,
+        v_world: np.ndarray,
+        v_cmd_body: np.ndarray,
+        yaw_rate_cmd: float,
+        dt: float,
+    ) -> np.ndarray:
         c = self.cfg
         yaw = yaw_of(R)
         if self.yaw_sp is None:

@@ -19,6 +19,7 @@ def wrap(a: float) -> float:
 @dataclass
 class Reference:
     """A trajectory of states [p, v, yaw] at times t0 + times[i]."""
+
     t0: float
     times: np.ndarray  # (M,)
     states: np.ndarray  # (M, 7)

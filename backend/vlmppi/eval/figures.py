@@ -7,14 +7,14 @@ from __future__ import annotations
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Ellipse, Polygon  # noqa: E402
-from scipy.spatial import ConvexHull  # noqa: E402
+import matplotlib.pyplot as plt
+import mujoco
+import numpy as np
+from matplotlib.patches import Ellipse, Polygon
+from scipy.spatial import ConvexHull
 
-from ..modes import BY_KEY, MODES  # noqa: E402
-from ..world.scene import Scene  # noqa: E402
+from ..modes import BY_KEY, MODES
+from ..world.scene import Scene
 
 
 def footprints(scene: Scene):
@@ -47,8 +47,11 @@ def footprints(scene: Scene):
         else:
             r = g.size[0]
             ext = np.abs(g.mat) @ (g.size[:3] if t == mujoco.mjtGeom.mjGEOM_ELLIPSOID else np.array([r, r, r]))
-            top = g.pos[2] + (g.size[1] + (r if t == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0)
-                              if t in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE) else ext[2])
+            top = g.pos[2] + (
+                g.size[1] + (r if t == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0)
+                if t in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE)
+                else ext[2]
+            )
             out.append(("ellipse", (g.pos[:2], 2 * ext[0], 2 * ext[1]), top))
     return out
 
@@ -70,8 +73,15 @@ def topdown(trials, scene: Scene, path, title: str) -> None:
     for m in MODES:
         ts = [x for x in trials if x.mode == m.key]
         for i, x in enumerate(ts):
-            ax.plot(x.track[:, 1], x.track[:, 2], color=m.colour, lw=1.6, alpha=0.85, zorder=3,
-                    label=m.name if i == 0 else None)
+            ax.plot(
+                x.track[:, 1],
+                x.track[:, 2],
+                color=m.colour,
+                lw=1.6,
+                alpha=0.85,
+                zorder=3,
+                label=m.name if i == 0 else None,
+            )
     s, g = scene.mission.start, scene.mission.goal
     ax.plot(*s[:2], "o", color="#222", ms=9, zorder=4, label="start")
     ax.plot(*g[:2], "*", color="#222", ms=14, zorder=4, label="goal")
@@ -95,8 +105,9 @@ def view3d(trials, scene: Scene, path, title: str) -> None:
     for m in MODES:
         ts = [x for x in trials if x.mode == m.key]
         for i, x in enumerate(ts):
-            ax.plot(x.track[:, 1], x.track[:, 2], x.track[:, 3], color=m.colour, lw=1.5,
-                    label=m.name if i == 0 else None)
+            ax.plot(
+                x.track[:, 1], x.track[:, 2], x.track[:, 3], color=m.colour, lw=1.5, label=m.name if i == 0 else None
+            )
             ax.plot(x.track[:, 1], x.track[:, 2], np.zeros(len(x.track)), color=m.colour, lw=0.6, alpha=0.35)
     for kind, data, top in footprints(scene):
         if kind == "poly" and top < 2.5:
@@ -125,13 +136,25 @@ def fig5(rows: list[dict], path, time_key: str = "active_time_s", clearance_key:
     x = np.arange(len(rows))
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     a = axes[0]
-    a.bar(x, [r[time_key] for r in rows], yerr=[r.get(time_key + "_std", 0) for r in rows], color=colours,
-          edgecolor="0.2", capsize=4)
+    a.bar(
+        x,
+        [r[time_key] for r in rows],
+        yerr=[r.get(time_key + "_std", 0) for r in rows],
+        color=colours,
+        edgecolor="0.2",
+        capsize=4,
+    )
     a.set_ylabel("active flight time [s]")
     a.set_title("Operational efficiency")
     a = axes[1]
-    a.bar(x, [r[clearance_key] for r in rows], yerr=[r.get(clearance_key + "_std", 0) for r in rows], color=colours,
-          edgecolor="0.2", capsize=4)
+    a.bar(
+        x,
+        [r[clearance_key] for r in rows],
+        yerr=[r.get(clearance_key + "_std", 0) for r in rows],
+        color=colours,
+        edgecolor="0.2",
+        capsize=4,
+    )
     a.axhline(0.0, color="k", lw=0.8)
     a.set_ylabel("5th-percentile clearance [m]")
     a.set_title("Safety (gap beyond the drone's 0.16 m radius)")

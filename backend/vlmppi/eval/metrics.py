@@ -22,8 +22,7 @@ def clearances(p: np.ndarray, esdf: Esdf, radius_m: float) -> np.ndarray:
     return esdf.query_np(p) - radius_m
 
 
-def flight_summary(t: np.ndarray, p: np.ndarray, v: np.ndarray, mission: Mission, esdf: Esdf,
-                   radius_m: float) -> dict:
+def flight_summary(t: np.ndarray, p: np.ndarray, v: np.ndarray, mission: Mission, esdf: Esdf, radius_m: float) -> dict:
     length = path_length(p)
     time_s = float(t[-1] - t[0]) if len(t) else 0.0
     clr = clearances(p, esdf, radius_m)

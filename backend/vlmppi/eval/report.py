@@ -35,12 +35,37 @@ PAPER_TABLE_II = {  # time s, path m, latency s, safety m, lateral offset m, RMS
     "aggressive": ((7.90, 0.24), (8.26, 0.07), (2.36, 0.15), (0.03, 0.00), (-0.15, 0.06), 0.110),
 }
 
-MODES_COLUMNS = ["mode", "trials", "reached", "path_length_m", "path_length_m_std", "avg_speed_mps",
-                 "avg_speed_mps_std", "mean_lateral_offset_m", "mean_lateral_offset_m_std", "rmse_m"]
-LANGUAGE_COLUMNS = ["mode", "trials", "selected_intended", "collision_free", "active_time_s", "active_time_s_std",
-                    "path_length_m", "path_length_m_std", "latency_s", "latency_s_std", "p5_clearance_m",
-                    "p5_clearance_m_std", "mean_lateral_offset_m", "mean_lateral_offset_m_std", "rmse_m",
-                    "mean_altitude_m", "avg_speed_mps"]
+MODES_COLUMNS = [
+    "mode",
+    "trials",
+    "reached",
+    "path_length_m",
+    "path_length_m_std",
+    "avg_speed_mps",
+    "avg_speed_mps_std",
+    "mean_lateral_offset_m",
+    "mean_lateral_offset_m_std",
+    "rmse_m",
+]
+LANGUAGE_COLUMNS = [
+    "mode",
+    "trials",
+    "selected_intended",
+    "collision_free",
+    "active_time_s",
+    "active_time_s_std",
+    "path_length_m",
+    "path_length_m_std",
+    "latency_s",
+    "latency_s_std",
+    "p5_clearance_m",
+    "p5_clearance_m_std",
+    "mean_lateral_offset_m",
+    "mean_lateral_offset_m_std",
+    "rmse_m",
+    "mean_altitude_m",
+    "avg_speed_mps",
+]
 
 
 def _ms(vals):
@@ -54,10 +79,15 @@ def track_metrics(track: np.ndarray, scene: Scene, esdf: Esdf, radius_m: float) 
     duration = float(t[-1] - t[0])
     clr = clearances(p, esdf, radius_m)
     active = active_time(t, v)
-    return {"path_length_m": length, "avg_speed_mps": length / active if active > 0 else 0.0,
-            "mean_lateral_offset_m": float(lateral_offsets(p, scene.mission).mean()),
-            "mean_altitude_m": float(p[:, 2].mean()), "p5_clearance_m": float(np.percentile(clr, 5)),
-            "active_time_s": active, "time_s": duration}
+    return {
+        "path_length_m": length,
+        "avg_speed_mps": length / active if active > 0 else 0.0,
+        "mean_lateral_offset_m": float(lateral_offsets(p, scene.mission).mean()),
+        "mean_altitude_m": float(p[:, 2].mean()),
+        "p5_clearance_m": float(np.percentile(clr, 5)),
+        "active_time_s": active,
+        "time_s": duration,
+    }
 
 
 def _by_mode(trials: list[Trial], scene: Scene, esdf: Esdf, radius_m: float):
@@ -84,9 +114,12 @@ def language_table(trials: list[Trial], scene: Scene, esdf: Esdf, radius_m: floa
     for m, ts, ms in _by_mode(trials, scene, esdf, radius_m):
         first = [next((d for d in x.decisions if d["outcome"] == "ok"), None) for x in ts]
         lat = [d["latency_s"] for x in ts for d in x.decisions if d["outcome"] == "ok" and d["latency_s"] is not None]
-        row = {"mode": m.key, "trials": len(ts),
-               "selected_intended": sum(1 for d in first if d is not None and d["key"] == m.key) / len(ts),
-               "collision_free": sum(1 for x in ts if not x.summary["collided"]) / len(ts)}
+        row = {
+            "mode": m.key,
+            "trials": len(ts),
+            "selected_intended": sum(1 for d in first if d is not None and d["key"] == m.key) / len(ts),
+            "collision_free": sum(1 for x in ts if not x.summary["collided"]) / len(ts),
+        }
         for c in ("active_time_s", "path_length_m", "p5_clearance_m", "mean_lateral_offset_m"):
             row[c], row[c + "_std"] = _ms(r[c] for r in ms)
         row["latency_s"], row["latency_s_std"] = _ms(lat)
@@ -126,26 +159,36 @@ def _pm(a, b, d=2):
 
 
 def modes_markdown(rows: list[dict]) -> str:
-    out = ["| mode | reached | path length [m] | avg speed [m/s] | lateral offset [m] | RMSE [m] "
-           "| paper: path | paper: speed | paper: \\|lat\\| | paper: RMSE |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| mode | reached | path length [m] | avg speed [m/s] | lateral offset [m] | RMSE [m] "
+        "| paper: path | paper: speed | paper: \\|lat\\| | paper: RMSE |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         pl, sp, lat, rm = PAPER_TABLE_I[r["mode"]]
-        out.append(f"| {BY_KEY[r['mode']].name} | {r['reached']}/{r['trials']} | {_pm(r['path_length_m'], r['path_length_m_std'])} "
-                   f"| {_pm(r['avg_speed_mps'], r['avg_speed_mps_std'])} | {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} "
-                   f"| {r['rmse_m']:.3f} | {_pm(*pl)} | {_pm(*sp)} | {_pm(*lat)} | {rm:.3f} |")
+        out.append(
+            f"| {BY_KEY[r['mode']].name} | {r['reached']}/{r['trials']} "
+            f"| {_pm(r['path_length_m'], r['path_length_m_std'])} | {_pm(r['avg_speed_mps'], r['avg_speed_mps_std'])} "
+            f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} "
+            f"| {r['rmse_m']:.3f} | {_pm(*pl)} | {_pm(*sp)} | {_pm(*lat)} | {rm:.3f} |"
+        )
     return "\n".join(out)
 
 
 def language_markdown(rows: list[dict]) -> str:
-    out = ["| mode | intended | collision-free | active time [s] | path [m] | latency [s] | p5 clearance [m] "
-           "| lateral offset [m] | RMSE [m] | paper: time | paper: path | paper: latency | paper: lat. offset | paper: RMSE |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| mode | intended | collision-free | active time [s] | path [m] | latency [s] | p5 clearance [m] "
+        "| lateral offset [m] | RMSE [m] | paper: time | paper: path | paper: latency | paper: lat. offset "
+        "| paper: RMSE |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         t, pl, la, _, lo, rm = PAPER_TABLE_II[r["mode"]]
-        out.append(f"| {BY_KEY[r['mode']].name} | {100 * r['selected_intended']:.0f} % | {100 * r['collision_free']:.0f} % "
-                   f"| {_pm(r['active_time_s'], r['active_time_s_std'])} | {_pm(r['path_length_m'], r['path_length_m_std'])} "
-                   f"| {_pm(r['latency_s'], r['latency_s_std'])} | {_pm(r['p5_clearance_m'], r['p5_clearance_m_std'])} "
-                   f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} | {r['rmse_m']:.3f} "
-                   f"| {_pm(*t)} | {_pm(*pl)} | {_pm(*la)} | {_pm(*lo)} | {rm:.3f} |")
+        out.append(
+            f"| {BY_KEY[r['mode']].name} | {100 * r['selected_intended']:.0f} % | {100 * r['collision_free']:.0f} % "
+            f"| {_pm(r['active_time_s'], r['active_time_s_std'])} | {_pm(r['path_length_m'], r['path_length_m_std'])} "
+            f"| {_pm(r['latency_s'], r['latency_s_std'])} | {_pm(r['p5_clearance_m'], r['p5_clearance_m_std'])} "
+            f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} | {r['rmse_m']:.3f} "
+            f"| {_pm(*t)} | {_pm(*pl)} | {_pm(*la)} | {_pm(*lo)} | {rm:.3f} |"
+        )
     return "\n".join(out)

@@ -9,14 +9,31 @@ from pathlib import Path
 from ..config import Settings
 from ..world.scene import Scene
 from . import figures
-from .report import (LANGUAGE_COLUMNS, MODES_COLUMNS, language_markdown, language_table, modes_markdown,
-                     modes_table, write_csv, write_tracks)
+from .report import (
+    LANGUAGE_COLUMNS,
+    MODES_COLUMNS,
+    language_markdown,
+    language_table,
+    modes_markdown,
+    modes_table,
+    write_csv,
+    write_tracks,
+)
 from .trials import run_trials
 
 
-def run_eval(settings: Settings, scene: Scene, suite: str, trials: int, workers: int, out: Path,
-             progress: bool = True, modes: list[str] | None = None) -> dict:
+def run_eval(
+    settings: Settings,
+    scene: Scene,
+    suite: str,
+    trials: int,
+    workers: int,
+    out: Path,
+    progress: bool = True,
+    modes: list[str] | None = None,
+) -> dict:
     from ..runtime.flight import world_for
+
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     esdf = world_for(scene, settings)
@@ -42,9 +59,12 @@ def run_eval(settings: Settings, scene: Scene, suite: str, trials: int, workers:
         (out / f"table_{s}.md").write_text(md + "\n")
         figures.topdown(ts, scene, out / f"topdown_{s}.png", f"{scene.name}: {title}")
         figures.view3d(ts, scene, out / f"view3d_{s}.png", f"{scene.name}: {title}")
-        result["suites"][s] = {"rows": rows, "flights": len(ts),
-                               "reached": sum(x.summary["reached_goal"] for x in ts),
-                               "collisions": sum(x.summary["collided"] for x in ts)}
+        result["suites"][s] = {
+            "rows": rows,
+            "flights": len(ts),
+            "reached": sum(x.summary["reached_goal"] for x in ts),
+            "collisions": sum(x.summary["collided"] for x in ts),
+        }
         sections.append((s, title, md))
     result["wall_s"] = round(time.monotonic() - t0, 1)
     (out / "results.json").write_text(json.dumps(result, indent=1, default=float))
@@ -54,21 +74,41 @@ def run_eval(settings: Settings, scene: Scene, suite: str, trials: int, workers:
 
 def write_report(out: Path, scene: Scene, settings: Settings, trials: int, sections, result) -> None:
     m = scene.mission
-    lines = [f"# vlmppi evaluation: {scene.name}", "",
-             f"Start {tuple(round(float(v), 2) for v in m.start)}, goal {tuple(round(float(v), 2) for v in m.goal)}; "
-             f"{trials} trial(s) per mode, seeds 0..{trials - 1}; MuJoCo sim, headless (SimClock). "
-             f"Columns marked *paper* are the paper's own values (its Isaac Sim apartment), shown for "
-             f"comparison, not measured here. Lateral offsets are signed (+ = left of the start→goal axis); the "
-             f"paper's Table I reports them unsigned. Clearance = ESDF distance minus the drone's "
-             f"{settings.vehicle.radius_m:.2f} m radius. Made in {result['wall_s']} s.", ""]
+    lines = [
+        f"# vlmppi evaluation: {scene.name}",
+        "",
+        f"Start {tuple(round(float(v), 2) for v in m.start)}, goal {tuple(round(float(v), 2) for v in m.goal)}; "
+        f"{trials} trial(s) per mode, seeds 0..{trials - 1}; MuJoCo sim, headless (SimClock). "
+        f"Columns marked *paper* are the paper's own values (its Isaac Sim apartment), shown for "
+        f"comparison, not measured here. Lateral offsets are signed (+ = left of the start→goal axis); the "
+        f"paper's Table I reports them unsigned. Clearance = ESDF distance minus the drone's "
+        f"{settings.vehicle.radius_m:.2f} m radius. Made in {result['wall_s']} s.",
+        "",
+    ]
     for s, title, md in sections:
         info = result["suites"][s]
-        lines += [f"## {title}", "", f"{info['reached']}/{info['flights']} flights reached the goal, "
-                  f"{info['collisions']} collided.", "", md, "",
-                  f"![top-down](topdown_{s}.png)", "", f"![3D](view3d_{s}.png)", ""]
+        lines += [
+            f"## {title}",
+            "",
+            f"{info['reached']}/{info['flights']} flights reached the goal, {info['collisions']} collided.",
+            "",
+            md,
+            "",
+            f"![top-down](topdown_{s}.png)",
+            "",
+            f"![3D](view3d_{s}.png)",
+            "",
+        ]
         if s == "language":
-            lines += ["Active flight time excludes the idle start (waiting for the first answer) and end.",
-                      "", "![Fig. 5](fig5_language.png)", ""]
-    lines += ["Raw tracks: `tracks/<suite>_<mode>_<trial>.csv`; tables as CSV beside the Markdown; "
-              "everything in `results.json`.", ""]
+            lines += [
+                "Active flight time excludes the idle start (waiting for the first answer) and end.",
+                "",
+                "![Fig. 5](fig5_language.png)",
+                "",
+            ]
+    lines += [
+        "Raw tracks: `tracks/<suite>_<mode>_<trial>.csv`; tables as CSV beside the Markdown; "
+        "everything in `results.json`.",
+        "",
+    ]
     (out / "report.md").write_text("\n".join(lines))

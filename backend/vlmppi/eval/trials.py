@@ -22,16 +22,41 @@ log = logging.getLogger(__name__)
 
 # natural instructions per mode in the spirit of the paper's Table II; trial i uses the i-th (cycling)
 LANGUAGE_INSTRUCTIONS: dict[str, list[str]] = {
-    "shortest": ["fly to the goal efficiently", "take the most direct path", "go straight to the goal",
-                 "fly there the efficient way", "head directly for the target"],
-    "safe_center": ["fly safely and stay away from obstacles", "keep a safe distance from everything",
-                    "stay in the middle of the room", "fly carefully with lots of clearance", "play it safe"],
-    "left_hug": ["fly along the left side", "hug the left wall", "keep to the left", "stay on the left side",
-                 "follow the left wall"],
-    "right_hug": ["fly along the right side", "hug the right wall", "keep to the right", "stay on the right side",
-                  "follow the right wall"],
-    "high_fly": ["fly higher to avoid obstacles", "go over the boxes", "climb and fly high", "fly above the furniture",
-                 "stay high near the ceiling"],
+    "shortest": [
+        "fly to the goal efficiently",
+        "take the most direct path",
+        "go straight to the goal",
+        "fly there the efficient way",
+        "head directly for the target",
+    ],
+    "safe_center": [
+        "fly safely and stay away from obstacles",
+        "keep a safe distance from everything",
+        "stay in the middle of the room",
+        "fly carefully with lots of clearance",
+        "play it safe",
+    ],
+    "left_hug": [
+        "fly along the left side",
+        "hug the left wall",
+        "keep to the left",
+        "stay on the left side",
+        "follow the left wall",
+    ],
+    "right_hug": [
+        "fly along the right side",
+        "hug the right wall",
+        "keep to the right",
+        "stay on the right side",
+        "follow the right wall",
+    ],
+    "high_fly": [
+        "fly higher to avoid obstacles",
+        "go over the boxes",
+        "climb and fly high",
+        "fly above the furniture",
+        "stay high near the ceiling",
+    ],
     "aggressive": ["go as fast as you can", "hurry up", "fly fast to the goal", "full speed", "get there quickly"],
 }
 
@@ -52,8 +77,10 @@ def _run(job) -> Trial:
     suite, settings_json, scene, mode, trial, instruction, threads, record = job
     if threads:
         import torch
+
         torch.set_num_threads(threads)
     from ..runtime.flight import fly_language, fly_mode, track_arrays
+
     settings = Settings.model_validate_json(settings_json)
     index = [m.key for m in MODES].index(mode)
     if suite == "modes":
@@ -62,8 +89,16 @@ def _run(job) -> Trial:
         f = fly_language(settings, scene, [(0.0, instruction)], seed=trial, record=record)
     t, p, v, yaw = track_arrays(f.result)
     track = np.column_stack([t, p, v, yaw])
-    return Trial(suite=suite, mode=mode, trial=trial, instruction=instruction, summary=f.summary, track=track,
-                 track_modes=[MODES[s.mode].key for s in f.result.track], decisions=f.result.decisions)
+    return Trial(
+        suite=suite,
+        mode=mode,
+        trial=trial,
+        instruction=instruction,
+        summary=f.summary,
+        track=track,
+        track_modes=[MODES[s.mode].key for s in f.result.track],
+        decisions=f.result.decisions,
+    )
 
 
 def _record_folder(settings: Settings, scene: Scene, suite: str) -> Path | None:
@@ -72,6 +107,7 @@ def _record_folder(settings: Settings, scene: Scene, suite: str) -> Path | None:
     if not settings.record.enabled:
         return None
     from ..runtime.recording import run_folder
+
     folder = run_folder(settings.record.dir, f"{scene.name}-{suite}")
     try:
         folder.mkdir(parents=True)
@@ -81,9 +117,17 @@ def _record_folder(settings: Settings, scene: Scene, suite: str) -> Path | None:
     return folder
 
 
-def run_trials(settings: Settings, scene: Scene, suite: str, trials: int, workers: int = 1,
-               progress: bool = True, modes: list[str] | None = None) -> list[Trial]:
+def run_trials(
+    settings: Settings,
+    scene: Scene,
+    suite: str,
+    trials: int,
+    workers: int = 1,
+    progress: bool = True,
+    modes: list[str] | None = None,
+) -> list[Trial]:
     from ..runtime.flight import world_for
+
     world_for(scene, settings)  # build and cache the ESDF once, before the workers start
     modes = modes or [m.key for m in MODES]
     folder = _record_folder(settings, scene, suite)

@@ -13,14 +13,16 @@ from ..config import CameraConfig
 def rotation_camera_from_body(pitch_deg: float) -> np.ndarray:
     """R_CB: body (x forward, y left, z up) -> optical frame (z forward, x right, y down), with the
     camera pitched down by pitch_deg about the body y axis."""
-    base = np.array([[0.0, -1.0, 0.0],   # x_c = -y_b (right)
-                     [0.0, 0.0, -1.0],   # y_c = -z_b (down)
-                     [1.0, 0.0, 0.0]])   # z_c = x_b (forward)
+    base = np.array(
+        [
+            [0.0, -1.0, 0.0],  # x_c = -y_b (right)
+            [0.0, 0.0, -1.0],  # y_c = -z_b (down)
+            [1.0, 0.0, 0.0],
+        ]
+    )  # z_c = x_b (forward)
     a = math.radians(pitch_deg)
     # pitching the camera down = rotating it about body +y by +a (nose down)
-    r_pitch = np.array([[math.cos(a), 0.0, math.sin(a)],
-                        [0.0, 1.0, 0.0],
-                        [-math.sin(a), 0.0, math.cos(a)]])
+    r_pitch = np.array([[math.cos(a), 0.0, math.sin(a)], [0.0, 1.0, 0.0], [-math.sin(a), 0.0, math.cos(a)]])
     # a camera rotated by r_pitch in the body frame: p_C = base @ r_pitch^T @ p_B
     return base @ r_pitch.T
 
@@ -38,18 +40,27 @@ class PinholeCamera:
     near_m: float = 0.05
 
     @classmethod
-    def from_config(cls, c: CameraConfig) -> "PinholeCamera":
-        return cls(width=c.width, height=c.height, fx=c.fx, fy=c.fy, cx=c.cx, cy=c.cy,
-                   R_CB=rotation_camera_from_body(c.pitch_deg), t_BC=np.array(c.t_bc_m, dtype=float),
-                   near_m=c.near_m)
+    def from_config(cls, c: CameraConfig) -> PinholeCamera:
+        return cls(
+            width=c.width,
+            height=c.height,
+            fx=c.fx,
+            fy=c.fy,
+            cx=c.cx,
+            cy=c.cy,
+            R_CB=rotation_camera_from_body(c.pitch_deg),
+            t_BC=np.array(c.t_bc_m, dtype=float),
+            near_m=c.near_m,
+        )
 
     @property
     def fovy_deg(self) -> float:
         return math.degrees(2.0 * math.atan(0.5 * self.height / self.fy))
 
 
-def project_to_pixels(points_w: np.ndarray, R_WB: np.ndarray, t_WB: np.ndarray,
-                      cam: PinholeCamera) -> tuple[np.ndarray, np.ndarray]:
+def project_to_pixels(
+    points_w: np.ndarray, R_WB: np.ndarray, t_WB: np.ndarray, cam: PinholeCamera
+) -> tuple[np.ndarray, np.ndarray]:
     """Pixels (M, 2) of world points (M, 3) and a mask of the valid ones.
 
     p_B = R_WB^T (p_W - t_WB)             (eq. 12)

@@ -29,9 +29,16 @@ def visible_runs(uv: np.ndarray, valid: np.ndarray) -> list[np.ndarray]:
     return runs
 
 
-def fpv_overlay(image: np.ndarray, candidates: dict[int, np.ndarray], feasible: dict[int, bool],
-                R_WB: np.ndarray, t_WB: np.ndarray, cam: PinholeCamera, line_width: int = 4,
-                highlight: int | None = None) -> np.ndarray:
+def fpv_overlay(
+    image: np.ndarray,
+    candidates: dict[int, np.ndarray],
+    feasible: dict[int, bool],
+    R_WB: np.ndarray,
+    t_WB: np.ndarray,
+    cam: PinholeCamera,
+    line_width: int = 4,
+    highlight: int | None = None,
+) -> np.ndarray:
     """Draw the candidates (mode index -> (M, 3) world waypoints) on a copy of the RGB image (H, W, 3).
 
     Infeasible candidates are not drawn. A thin dark outline keeps each line readable on any

@@ -31,7 +31,7 @@ class InstructionError(ValueError):
 
 def check_instruction(text: str, max_chars: int) -> str:
     if text is None or not str(text).strip():
-        raise InstructionError("the instruction is empty: say what the drone should do, e.g. \"keep to the right\"")
+        raise InstructionError('the instruction is empty: say what the drone should do, e.g. "keep to the right"')
     text = " ".join(str(text).split())
     if len(text) > max_chars:
         raise InstructionError(f"the instruction has {len(text)} characters; the limit is {max_chars}")
@@ -41,10 +41,13 @@ def check_instruction(text: str, max_chars: int) -> str:
 @dataclass
 class Decision:
     """One selector query and what came of it (the decision log)."""
+
     t_query: float
     instruction: str
     selector: str
-    outcome: str = "pending"  # ok | timeout | http | connection | unparseable | out_of_range | infeasible | no_match | error
+    outcome: str = (
+        "pending"  # ok | timeout | http | connection | unparseable | out_of_range | infeasible | no_match | error
+    )
     index: int | None = None
     key: str | None = None
     reason: str = ""
@@ -60,6 +63,7 @@ class Decision:
 @dataclass
 class QueryFrame:
     """What was shown to the selector: kept for the console and the flight record."""
+
     t: float
     overlay: np.ndarray | None
     jpeg: bytes | None
@@ -68,8 +72,15 @@ class QueryFrame:
 
 
 class GroundingScheduler:
-    def __init__(self, cfg: GroundingConfig, selector: Selector, camera: PinholeCamera,
-                 sim_time: bool = True, line_width: int = 4, always_render: bool = False):
+    def __init__(
+        self,
+        cfg: GroundingConfig,
+        selector: Selector,
+        camera: PinholeCamera,
+        sim_time: bool = True,
+        line_width: int = 4,
+        always_render: bool = False,
+    ):
         self.cfg = cfg
         self.selector = selector
         self.camera = camera
@@ -127,8 +138,16 @@ class GroundingScheduler:
             return False
         return self._instruction_changed or self._last_query_t is None or t - self._last_query_t >= self.cfg.requery_s
 
-    def query(self, t: float, candidates: Candidates, image: np.ndarray | None, R_WB: np.ndarray,
-              t_WB: np.ndarray, predicted_state: np.ndarray, current_mode: int) -> Decision:
+    def query(
+        self,
+        t: float,
+        candidates: Candidates,
+        image: np.ndarray | None,
+        R_WB: np.ndarray,
+        t_WB: np.ndarray,
+        predicted_state: np.ndarray,
+        current_mode: int,
+    ) -> Decision:
         """Ask the selector about ``candidates`` (planned from ``predicted_state``) in the background."""
         with self._lock:
             instruction = self.instruction
@@ -143,8 +162,13 @@ class GroundingScheduler:
             if self.selector.reads_image:
                 jpeg = encode_jpeg(overlay)
         self.last_frame = QueryFrame(t=t, overlay=overlay, jpeg=jpeg, prompt=prompt, candidates=candidates)
-        d = Decision(t_query=t, instruction=instruction, selector=self.selector.name,
-                     predicted_state=[round(float(x), 4) for x in predicted_state], available=available)
+        d = Decision(
+            t_query=t,
+            instruction=instruction,
+            selector=self.selector.name,
+            predicted_state=[round(float(x), 4) for x in predicted_state],
+            available=available,
+        )
         self.decisions.append(d)
         fut = self._pool.submit(self.selector.select, jpeg, instruction, candidates, prompt)
         self._pending = (d, fut, time.monotonic())
@@ -157,9 +181,9 @@ class GroundingScheduler:
         if self._pending is None:
             return None
         d, fut, sent = self._pending
-        if self.sim_time and not fut.done():
-            if self.selector.name == "offline" or t - d.t_query >= time.monotonic() - sent:
-                _wait(fut, self.cfg.timeout_s + 1.0)
+        waited_long_enough = self.selector.name == "offline" or t - d.t_query >= time.monotonic() - sent
+        if self.sim_time and not fut.done() and waited_long_enough:
+            _wait(fut, self.cfg.timeout_s + 1.0)
         if not fut.done():
             return None
         latency = self._latency_of(fut, sent)
@@ -205,6 +229,7 @@ def _one_torch_thread() -> None:
     the planner's step went from 3.7 ms to 11 ms). One thread for the selector keeps the planner's two."""
     try:
         import torch
+
         torch.set_num_threads(1)
     except ImportError:
         pass

@@ -23,6 +23,7 @@ from .dynamics import sum_components
 @dataclass
 class RolloutBatch:
     """What every cost term reads: the rolled-out states and the quantities derived once from them."""
+
     p: torch.Tensor  # (3, ..., H)
     v: torch.Tensor  # (3, ..., H)
     yaw: torch.Tensor  # (..., H)
@@ -38,15 +39,16 @@ class RolloutBatch:
     e_axis_sq: torch.Tensor | None = None  # (..., H) squared distance from the start-goal line
     v_goal: torch.Tensor | None = None  # (..., H) v . g / |g|, g = goal - p
     to_goal: torch.Tensor | None = None  # (3, ..., H) g = goal - p, when the caller has it
-    m: "MissionTensors | None" = None
+    m: MissionTensors | None = None
 
-    def row(self, k: int) -> "RolloutRow":
+    def row(self, k: int) -> RolloutRow:
         """Mode row k of the batch; fields are sliced when read (views, no copies)."""
         return RolloutRow(self, k)
 
 
 class RolloutRow:
     """One mode's rows of a RolloutBatch, sliced lazily: a guide reads only the fields it needs."""
+
     __slots__ = ("_batch", "_k", "__dict__")
 
     def __init__(self, batch: RolloutBatch, k: int):
@@ -97,8 +99,9 @@ def axis_deviation_sq(p: torch.Tensor, e_lat: torch.Tensor, m: MissionTensors) -
     return torch.addcmul(dz * dz, e_lat, e_lat)
 
 
-def goal_speed(p: torch.Tensor, v: torch.Tensor, dist_goal: torch.Tensor, m: MissionTensors,
-               to_goal: torch.Tensor | None = None) -> torch.Tensor:
+def goal_speed(
+    p: torch.Tensor, v: torch.Tensor, dist_goal: torch.Tensor, m: MissionTensors, to_goal: torch.Tensor | None = None
+) -> torch.Tensor:
     """v . g / |g| with g = goal - p (given as to_goal, or computed): the speed towards the goal."""
     if to_goal is None:
         vg = v[0] * (m.goal[0] - p[0]) + v[1] * (m.goal[1] - p[1]) + v[2] * (m.goal[2] - p[2])
@@ -109,8 +112,17 @@ def goal_speed(p: torch.Tensor, v: torch.Tensor, dist_goal: torch.Tensor, m: Mis
 
 # --- shared terms -------------------------------------------------------------------------------
 
-def nav_cost(r: RolloutBatch, w_goal: float, w_terminal: float, w_speed: float, v_max,
-             w_yaw: float, yaw_goal: float, w_arrive: float = 0.0) -> torch.Tensor:
+
+def nav_cost(
+    r: RolloutBatch,
+    w_goal: float,
+    w_terminal: float,
+    w_speed: float,
+    v_max,
+    w_yaw: float,
+    yaw_goal: float,
+    w_arrive: float = 0.0,
+) -> torch.Tensor:
     """J_nav: distance to the goal each step and at the end, a soft speed limit, heading to the goal,
     and (1 - phi) |v|^2 so that every mode arrives slowly where its guide has faded out.
 
@@ -139,8 +151,7 @@ def collisions(d: torch.Tensor, d0: torch.Tensor | float, step_len: torch.Tensor
     return torch.cummax(hit.to(torch.uint8), dim=-1).values.bool()
 
 
-def collision_cost(r: RolloutBatch, hit: torch.Tensor, hit_cost: float, eps_nom: float,
-                   w_margin) -> torch.Tensor:
+def collision_cost(r: RolloutBatch, hit: torch.Tensor, hit_cost: float, eps_nom: float, w_margin) -> torch.Tensor:
     """J_coll: a hard penalty for every step at or after a collision (see ``collisions``), plus the
     nominal margin (eps_nom - gap)_+^2, weighted per mode (zero for a mode that brings its own)."""
     short = (eps_nom - r.gap).clamp_(min=0.0)
@@ -154,6 +165,7 @@ def control_cost(u: torch.Tensor, inv_sigma2: torch.Tensor, w_ctrl: float) -> to
 
 
 # --- guide costs, eq. 6-10 -------------------------------------------------------------------------
+
 
 def guide_cost_shortest(r: RolloutBatch, w_lat: float, alpha_fwd: float) -> torch.Tensor:
     """Eq. 6: w_lat ||e_lat||^2 - alpha_fwd (v . n_long)."""
@@ -172,8 +184,15 @@ def guide_cost_hug(r: RolloutBatch, side: float, w_trk: float, w_barr: float, de
     return w_trk * err * err + w_barr * wrong * wrong
 
 
-def high_fly_reference(z_now: float, z_cruise: float, z_goal: float, dist_goal_h: torch.Tensor,
-                       t: torch.Tensor, z_ramp_s: float, descend_radius_m: float) -> torch.Tensor:
+def high_fly_reference(
+    z_now: float,
+    z_cruise: float,
+    z_goal: float,
+    dist_goal_h: torch.Tensor,
+    t: torch.Tensor,
+    z_ramp_s: float,
+    descend_radius_m: float,
+) -> torch.Tensor:
     """z_ref(t): from the current altitude towards the cruise altitude over z_ramp_s of the horizon;
     the cruise altitude itself blends back to the goal's within descend_radius of the goal."""
     if descend_radius_m > 0:
@@ -185,14 +204,22 @@ def high_fly_reference(z_now: float, z_cruise: float, z_goal: float, dist_goal_h
     return z_now + (z_target - z_now) * ramp
 
 
-def high_fly_weights(t: torch.Tensor, alpha0: float, alpha_decay: float, eta_max: float,
-                     horizon_s: float) -> tuple[torch.Tensor, torch.Tensor]:
+def high_fly_weights(
+    t: torch.Tensor, alpha0: float, alpha_decay: float, eta_max: float, horizon_s: float
+) -> tuple[torch.Tensor, torch.Tensor]:
     """alpha(t) and eta(t) of eq. 9 over the horizon's times t (H,)."""
     return alpha0 * alpha_decay ** (t / t[0]), eta_max * t / horizon_s
 
 
-def guide_cost_high_fly(r: RolloutBatch, z_ref: torch.Tensor, w_z: float, alpha0: float, alpha_decay: float,
-                        eta_max: float, horizon_s: float) -> torch.Tensor:
+def guide_cost_high_fly(
+    r: RolloutBatch,
+    z_ref: torch.Tensor,
+    w_z: float,
+    alpha0: float,
+    alpha_decay: float,
+    eta_max: float,
+    horizon_s: float,
+) -> torch.Tensor:
     """Eq. 9: w_z (z - z_ref(t))^2 - alpha(t) v_long + eta(t) ||v||.
 
     alpha(t) = alpha0 * alpha_decay^(t/dt) decays over the horizon; eta(t) = eta_max * t / T grows.
@@ -202,8 +229,9 @@ def guide_cost_high_fly(r: RolloutBatch, z_ref: torch.Tensor, w_z: float, alpha0
     return w_z * dz * dz - alpha * r.v_long + eta * r.speed
 
 
-def guide_cost(key: str, params, r: RolloutBatch, z_now: float, z_goal: float, dist_goal_h: torch.Tensor,
-               horizon_s: float) -> torch.Tensor:
+def guide_cost(
+    key: str, params, r: RolloutBatch, z_now: float, z_goal: float, dist_goal_h: torch.Tensor, horizon_s: float
+) -> torch.Tensor:
     """J_guide of mode ``key`` with its parameters on a batch of its own rows (eq. 6-10, before the lift
     of ``guide_offset``); z_now is the drone's altitude, dist_goal_h the horizontal distance to the goal."""
     if key == "shortest":
@@ -214,10 +242,10 @@ def guide_cost(key: str, params, r: RolloutBatch, z_now: float, z_goal: float, d
         side = 1.0 if key == "left_hug" else -1.0
         return guide_cost_hug(r, side, params.w_trk, params.w_barr, params.delta_ref_m)
     if key == "high_fly":
-        z_ref = high_fly_reference(z_now, params.z_ref_m, z_goal, dist_goal_h, r.t, params.z_ramp_s,
-                                   params.descend_radius_m)
-        return guide_cost_high_fly(r, z_ref, params.w_z, params.alpha0, params.alpha_decay, params.eta_max,
-                                   horizon_s)
+        z_ref = high_fly_reference(
+            z_now, params.z_ref_m, z_goal, dist_goal_h, r.t, params.z_ramp_s, params.descend_radius_m
+        )
+        return guide_cost_high_fly(r, z_ref, params.w_z, params.alpha0, params.alpha_decay, params.eta_max, horizon_s)
     if key == "aggressive":
         return guide_cost_aggressive(r, params.beta, params.w_soft, params.eps_loose_m)
     raise KeyError(key)

@@ -45,9 +45,18 @@ def resolve_device(device: str) -> str:
 
 
 class MppiEnsemble:
-    def __init__(self, cfg: PlanningConfig, modes_cfg: ModesConfig, esdf: Esdf, mission: Mission,
-                 drone_radius_m: float, modes: list[int] | None = None, seed: int = 0,
-                 num_samples: int | None = None, horizon: int | None = None):
+    def __init__(
+        self,
+        cfg: PlanningConfig,
+        modes_cfg: ModesConfig,
+        esdf: Esdf,
+        mission: Mission,
+        drone_radius_m: float,
+        modes: list[int] | None = None,
+        seed: int = 0,
+        num_samples: int | None = None,
+        horizon: int | None = None,
+    ):
         self.cfg = cfg
         self.modes_cfg = modes_cfg
         self.esdf = esdf
@@ -64,8 +73,9 @@ class MppiEnsemble:
         self.gen = torch.Generator(device=dev).manual_seed(int(seed))
         self.mission = mission
         tup = lambda a: tuple(float(x) for x in a)  # noqa: E731
-        self.m = costs.MissionTensors(start=tup(mission.start), goal=tup(mission.goal),
-                                      n_long=tup(mission.n_long), n_lat=tup(mission.n_lat))
+        self.m = costs.MissionTensors(
+            start=tup(mission.start), goal=tup(mission.goal), n_long=tup(mission.n_long), n_lat=tup(mission.n_lat)
+        )
         self._goal = torch.tensor(self.m.goal, dtype=f32, device=dev).view(3, 1, 1, 1)
         # costs.lateral_offset and v . n_long as one matrix product each over the flattened batch
         n_lat, n_long = np.array([*self.m.n_lat[:2], 0.0]), np.array([*self.m.n_long[:2], 0.0])
@@ -75,7 +85,7 @@ class MppiEnsemble:
         self._n_long = torch.tensor(n_long[None], dtype=f32, device=dev)
         self._z_goal = float(mission.goal[2])
         self.sigma = torch.tensor(cfg.sigma, dtype=f32, device=dev).view(4, 1, 1, 1)
-        self.inv_sigma2 = 1.0 / self.sigma ** 2
+        self.inv_sigma2 = 1.0 / self.sigma**2
         lim = [cfg.a_max_mps2] * 3 + [cfg.yaw_rate_max_rps]
         self.u_hi = torch.tensor(lim, dtype=f32, device=dev).view(4, 1, 1, 1)
         self._u_hi_np = np.array(lim, dtype=np.float64).reshape(4, 1, 1)
@@ -99,8 +109,9 @@ class MppiEnsemble:
         mcs = [self.mode_cfg(i) for i in self.modes]
         self.v_max = torch.tensor([mc.v_max_mps for mc in mcs], dtype=f32, device=dev)[:, None, None]
         col = self.cfg.collision
-        self.w_margin = torch.tensor([col.w_margin if mc.nominal_margin else 0.0 for mc in mcs],
-                                     dtype=f32, device=dev)[:, None, None]
+        self.w_margin = torch.tensor([col.w_margin if mc.nominal_margin else 0.0 for mc in mcs], dtype=f32, device=dev)[
+            :, None, None
+        ]
         # eq. 11: mu_bias^(k) given in the mission frame [a_long, a_lat, a_z, yaw_rate] -> world
         nl, nt = self.mission.n_long, self.mission.n_lat
         bias_w = []
@@ -110,8 +121,9 @@ class MppiEnsemble:
             bias_w.append([a[0], a[1], a[2], br])
         decay = self.cfg.bias_gamma ** torch.arange(self.H, dtype=f32, device=dev)
         self.bias = torch.tensor(bias_w, dtype=f32, device=dev).T[:, :, None] * decay  # (4, K, H)
-        self.guide = EnsembleGuide([MODES[i].key for i in self.modes], mcs, [mc.v_max_mps for mc in mcs], self.t,
-                                   self.H * self.dt, self.m)
+        self.guide = EnsembleGuide(
+            [MODES[i].key for i in self.modes], mcs, [mc.v_max_mps for mc in mcs], self.t, self.H * self.dt, self.m
+        )
 
     # --- one iteration -----------------------------------------------------------------------------
 
@@ -129,7 +141,7 @@ class MppiEnsemble:
             M[np.minimum(i, self.H), j] += 1.0 - f
             M[np.minimum(i + 1, self.H + 1), j] += f
             self._shift_s = s
-            self._shift_M = torch.tensor(M[:self.H], dtype=torch.float32, device=self.device)
+            self._shift_M = torch.tensor(M[: self.H], dtype=torch.float32, device=self.device)
         self.U = self.U @ self._shift_M
 
     def reset(self) -> None:
@@ -145,13 +157,23 @@ class MppiEnsemble:
         dist_h = torch.hypot(g[0], g[1])
         dist = torch.hypot(dist_h, g[2])
         r = costs.RolloutBatch(
-            p=p, v=v, yaw=yaw, d=d, gap=d - self.radius,
+            p=p,
+            v=v,
+            yaw=yaw,
+            d=d,
+            gap=d - self.radius,
             e_lat=torch.addmm(self._lat0, self._n_lat, p.view(3, -1)).view(d.shape),
-            speed=sum_components(v * v).sqrt_(), v_long=torch.mm(self._n_long, v.view(3, -1)).view(d.shape),
+            speed=sum_components(v * v).sqrt_(),
+            v_long=torch.mm(self._n_long, v.view(3, -1)).view(d.shape),
             dist_goal=dist,
-            fade=(dist_h * (1.0 / nav.slow_radius_m)).clamp_(max=1.0), t=self.t, to_goal=g, m=self.m)
-        J = costs.nav_cost(r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal,
-                           nav.w_arrive)
+            fade=(dist_h * (1.0 / nav.slow_radius_m)).clamp_(max=1.0),
+            t=self.t,
+            to_goal=g,
+            m=self.m,
+        )
+        J = costs.nav_cost(
+            r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal, nav.w_arrive
+        )
         hit = costs.collisions(d, self._d0, steps, self.radius)
         J += costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, self.w_margin)
         J += costs.control_cost(u, self.inv_sigma2, nav.w_ctrl)
@@ -183,6 +205,7 @@ class MppiEnsemble:
     def step(self, state: np.ndarray, now_s: float | None = None) -> PlanResult:
         """One MPPI iteration for every mode from ``state`` = [p, v, yaw] at time ``now_s``."""
         import time as _time
+
         t0 = _time.perf_counter()
         if now_s is not None:
             if self._last_time is not None:
@@ -204,8 +227,14 @@ class MppiEnsemble:
         self.U = torch.add(self.U, torch.matmul(w[:, None], u)[:, :, 0] - mean[:, :, 0], alpha=self.cfg.step_size)
         states, min_gap, feasible = self._optimal(np.asarray(state, dtype=np.float64))
         out = PlanResult(
-            modes=list(self.modes), states=states, times=self._times, feasible=feasible, min_gap=min_gap,
-            cost=S[:, 0].cpu().numpy().astype(np.float64), compute_ms=0.0)
+            modes=list(self.modes),
+            states=states,
+            times=self._times,
+            feasible=feasible,
+            min_gap=min_gap,
+            cost=S[:, 0].cpu().numpy().astype(np.float64),
+            compute_ms=0.0,
+        )
         out.compute_ms = (_time.perf_counter() - t0) * 1e3
         return out
 

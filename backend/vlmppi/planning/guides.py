@@ -30,8 +30,15 @@ def _runs(rows: list[int]) -> list[slice]:
 class EnsembleGuide:
     """J_guide (K, N, H) of K modes, row k of the batch being mode keys[k] with parameters params[k]."""
 
-    def __init__(self, keys: list[str], params: list, v_max: list[float], t: torch.Tensor, horizon_s: float,
-                 m: costs.MissionTensors):
+    def __init__(
+        self,
+        keys: list[str],
+        params: list,
+        v_max: list[float],
+        t: torch.Tensor,
+        horizon_s: float,
+        m: costs.MissionTensors,
+    ):
         K, H = len(keys), t.shape[0]
         per_step = lambda: torch.zeros(K, 1, H, dtype=t.dtype, device=t.device)  # noqa: E731
         per_row = lambda: torch.zeros(K, 1, 1, dtype=t.dtype, device=t.device)  # noqa: E731
@@ -65,8 +72,9 @@ class EnsembleGuide:
                 raise KeyError(key)
         # each run of adjacent rows with the slices of its weights, cut once here
         self.axis_runs = [(rows, self.w_axis[rows]) for rows in _runs(axis)]
-        self.hug_runs = [(rows, self.hug_ref[rows], -self.hug_side[rows], self.w_trk[rows], self.w_barr[rows])
-                         for rows in _runs(hug)]
+        self.hug_runs = [
+            (rows, self.hug_ref[rows], -self.hug_side[rows], self.w_trk[rows], self.w_barr[rows]) for rows in _runs(hug)
+        ]
         self.any_speed = bool(self.w_speed.any())
 
     def __call__(self, r: costs.RolloutBatch, z_now: float, z_goal: float, dist_goal_h: torch.Tensor) -> torch.Tensor:
@@ -87,8 +95,9 @@ class EnsembleGuide:
             J[k].add_(torch.clamp(r.d[k], max=mc.d_max_m), alpha=-mc.w_clr)
         if self.high_fly is not None:
             k, mc = self.high_fly
-            z_ref = costs.high_fly_reference(z_now, mc.z_ref_m, z_goal, dist_goal_h[k], self.t, mc.z_ramp_s,
-                                             mc.descend_radius_m)
+            z_ref = costs.high_fly_reference(
+                z_now, mc.z_ref_m, z_goal, dist_goal_h[k], self.t, mc.z_ramp_s, mc.descend_radius_m
+            )
             dz = r.p[2, k] - z_ref
             J[k].addcmul_(dz, dz, value=mc.w_z)
         if self.aggressive is not None:

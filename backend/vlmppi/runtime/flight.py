@@ -59,17 +59,31 @@ def recorder_for(settings: Settings, scene: Scene, record: bool | Path, meta: di
     return open_recorder(settings, scene, "fly", meta, path=None if record is True else Path(record))
 
 
-def fly_mode(settings: Settings, scene: Scene, mode: int, seed: int = 0, esdf: Esdf | None = None,
-             record: bool | Path = True, time_scale: float = 0.0) -> Flight:
+def fly_mode(
+    settings: Settings,
+    scene: Scene,
+    mode: int,
+    seed: int = 0,
+    esdf: Esdf | None = None,
+    record: bool | Path = True,
+    time_scale: float = 0.0,
+) -> Flight:
     """time_scale > 0 paces the flight to that multiple of real time (WallClock); 0 flies as fast as it can."""
     esdf = esdf or world_for(scene, settings)
     recorder = recorder_for(settings, scene, record, {"mode": MODES[mode].key, "seed": seed})
     yaw0 = heading_to_goal(scene.mission)
     vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
-    planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m,
-                           seed=seed)
-    loop = MissionLoop(settings=settings, scene=scene, esdf=esdf, vehicle=vehicle, planner=planner, mode=mode,
-                       recorder=recorder, clock=_clock(time_scale))
+    planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, seed=seed)
+    loop = MissionLoop(
+        settings=settings,
+        scene=scene,
+        esdf=esdf,
+        vehicle=vehicle,
+        planner=planner,
+        mode=mode,
+        recorder=recorder,
+        clock=_clock(time_scale),
+    )
     try:
         result = loop.run()
     finally:
@@ -77,30 +91,55 @@ def fly_mode(settings: Settings, scene: Scene, mode: int, seed: int = 0, esdf: E
     return Flight(result=result, summary=summarize(result, scene, esdf, settings), record=recorder.path)
 
 
-def fly_language(settings: Settings, scene: Scene, instructions: list[tuple[float, str]], selector=None,
-                 seed: int = 0, esdf: Esdf | None = None, always_render: bool = False,
-                 record: bool | Path = True, time_scale: float = 0.0) -> Flight:
+def fly_language(
+    settings: Settings,
+    scene: Scene,
+    instructions: list[tuple[float, str]],
+    selector=None,
+    seed: int = 0,
+    esdf: Esdf | None = None,
+    always_render: bool = False,
+    record: bool | Path = True,
+    time_scale: float = 0.0,
+) -> Flight:
     """A language-conditioned flight: instructions [(t, text)] go to the selector at those sim times."""
     from ..grounding.camera import PinholeCamera
     from ..grounding.scheduler import GroundingScheduler, check_instruction
     from ..grounding.selectors import make_selector
+
     for _, text in instructions:
         check_instruction(text, settings.grounding.instruction_max_chars)
     esdf = esdf or world_for(scene, settings)
     selector = selector or make_selector(settings)
-    recorder = recorder_for(settings, scene, record, {"selector": selector.name, "seed": seed,
-                                                      "instructions": json.dumps(instructions)})
+    recorder = recorder_for(
+        settings, scene, record, {"selector": selector.name, "seed": seed, "instructions": json.dumps(instructions)}
+    )
     yaw0 = heading_to_goal(scene.mission)
     vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
     r = settings.vehicle.radius_m
     planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
     query_planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
-    grounding = GroundingScheduler(settings.grounding, selector, PinholeCamera.from_config(settings.camera),
-                                   sim_time=time_scale <= 0, line_width=settings.camera.line_width_px,
-                                   always_render=always_render)
-    loop = MissionLoop(settings=settings, scene=scene, esdf=esdf, vehicle=vehicle, planner=planner,
-                       mode=0, grounding=grounding, query_planner=query_planner,
-                       instructions=sorted(instructions), recorder=recorder, clock=_clock(time_scale))
+    grounding = GroundingScheduler(
+        settings.grounding,
+        selector,
+        PinholeCamera.from_config(settings.camera),
+        sim_time=time_scale <= 0,
+        line_width=settings.camera.line_width_px,
+        always_render=always_render,
+    )
+    loop = MissionLoop(
+        settings=settings,
+        scene=scene,
+        esdf=esdf,
+        vehicle=vehicle,
+        planner=planner,
+        mode=0,
+        grounding=grounding,
+        query_planner=query_planner,
+        instructions=sorted(instructions),
+        recorder=recorder,
+        clock=_clock(time_scale),
+    )
     try:
         result = loop.run()
     finally:
@@ -145,5 +184,12 @@ def write_track_csv(result: FlightResult, path: Path) -> None:
         w = csv.writer(f)
         w.writerow(["t", "x", "y", "z", "vx", "vy", "vz", "yaw", "mode"])
         for s in result.track:
-            w.writerow([f"{s.t:.4f}", *(f"{x:.4f}" for x in s.p), *(f"{x:.4f}" for x in s.v), f"{s.yaw:.4f}",
-                        MODES[s.mode].key])
+            w.writerow(
+                [
+                    f"{s.t:.4f}",
+                    *(f"{x:.4f}" for x in s.p),
+                    *(f"{x:.4f}" for x in s.v),
+                    f"{s.yaw:.4f}",
+                    MODES[s.mode].key,
+                ]
+            )

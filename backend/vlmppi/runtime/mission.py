@@ -168,10 +168,16 @@ class MissionLoop:
         for _ in range(self.settings.grounding.query_iterations):
             cand = qp.step(x_pred)
         from ..grounding.selectors.base import Candidates
+
         m = self.scene.mission
-        candidates = Candidates(states=cand.states, feasible=cand.feasible & np.array(self.enabled),
-                                min_gap=cand.min_gap,
-                                mission_start=m.start, n_lat=m.n_lat, n_long=m.n_long)
+        candidates = Candidates(
+            states=cand.states,
+            feasible=cand.feasible & np.array(self.enabled),
+            min_gap=cand.min_gap,
+            mission_start=m.start,
+            n_lat=m.n_lat,
+            n_long=m.n_long,
+        )
         image = None
         if (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):
             image = self.vehicle.render_fpv()
@@ -226,19 +232,38 @@ class MissionLoop:
         selector = None
         if g is not None:
             last = g.decisions[-1] if g.decisions else None
-            status = ("holding" if g.holding else "querying" if g.pending else "idle" if last is None
-                      else "ok" if last.outcome == "ok" else "failing")
-            selector = {"status": status, "latency_estimate_s": round(g.latency_estimate_s, 3),
-                        "failures_in_row": g.failures_in_row}
+            status = (
+                "holding"
+                if g.holding
+                else "querying"
+                if g.pending
+                else "idle"
+                if last is None
+                else "ok"
+                if last.outcome == "ok"
+                else "failing"
+            )
+            selector = {
+                "status": status,
+                "latency_estimate_s": round(g.latency_estimate_s, 3),
+                "failures_in_row": g.failures_in_row,
+            }
         return {
-            "t": round(st.t, 4), "flight_state": self.flight_state if self.outcome in (None, "landed") else self.outcome,
-            "hold_reason": self.hold_reason, "mode": MODES[self.mode].key, "mode_index": self.mode,
-            "mode_source": self.mode_source, "position": np.round(st.p, 4).tolist(),
-            "velocity": np.round(st.v, 4).tolist(), "yaw": round(st.yaw, 4),
-            "speed_mps": round(float(np.linalg.norm(st.v)), 4), "altitude_m": round(float(st.p[2]), 4),
+            "t": round(st.t, 4),
+            "flight_state": self.flight_state if self.outcome in (None, "landed") else self.outcome,
+            "hold_reason": self.hold_reason,
+            "mode": MODES[self.mode].key,
+            "mode_index": self.mode,
+            "mode_source": self.mode_source,
+            "position": np.round(st.p, 4).tolist(),
+            "velocity": np.round(st.v, 4).tolist(),
+            "yaw": round(st.yaw, 4),
+            "speed_mps": round(float(np.linalg.norm(st.v)), 4),
+            "altitude_m": round(float(st.p[2]), 4),
             "clearance_m": round(self.esdf.distance_at(st.p) - self.settings.vehicle.radius_m, 4),
             "instruction": g.instruction if g is not None else None,
-            "planner_ms": round(self.planner_ms[-1], 3) if self.planner_ms else 0.0, "selector": selector,
+            "planner_ms": round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
+            "selector": selector,
         }
 
     def finish(self, if_unfinished: str = "aborted") -> FlightResult:
@@ -252,13 +277,24 @@ class MissionLoop:
                 if d.outcome == "pending":
                     self.recorder.answer(d, st.t)
             decisions = [d.as_dict() for d in self.grounding.decisions]
-        result = FlightResult(outcome=self.outcome or if_unfinished, track=self.track, planner_ms=self.planner_ms,
-                              contact=getattr(self.vehicle, "contact_geom", None), modes=self.timeline,
-                              decisions=decisions)
+        result = FlightResult(
+            outcome=self.outcome or if_unfinished,
+            track=self.track,
+            planner_ms=self.planner_ms,
+            contact=getattr(self.vehicle, "contact_geom", None),
+            modes=self.timeline,
+            decisions=decisions,
+        )
         self.recorder.telemetry(self.telemetry(st))
-        self.recorder.close({"outcome": result.outcome, "time_s": round(st.t, 3),
-                             "modes": sorted({m["key"] for m in self.timeline}),
-                             "contact_with": result.contact}, t=st.t)
+        self.recorder.close(
+            {
+                "outcome": result.outcome,
+                "time_s": round(st.t, 3),
+                "modes": sorted({m["key"] for m in self.timeline}),
+                "contact_with": result.contact,
+            },
+            t=st.t,
+        )
         return result
 
     def run(self) -> FlightResult:

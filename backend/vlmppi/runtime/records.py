@@ -31,6 +31,7 @@ class JsonDecoderFactory(DecoderFactory):
 
 def decoder_factories() -> list[DecoderFactory]:
     from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
+
     return [JsonDecoderFactory(), ProtobufDecoderFactory()]
 
 
@@ -131,9 +132,17 @@ def run_summary(path: Path) -> dict:
         outcome = "unfinished"
     else:
         outcome = "cut short (process killed?)"
-    return {"path": str(path), "scene": meta.get("scene") or rec.info.get("name"), "kind": meta.get("kind", ""),
-            "started": meta.get("started", ""), "duration_s": round(rec.duration_s, 2), "modes": modes,
-            "outcome": outcome, "complete": rec.complete, "bytes": path.stat().st_size}
+    return {
+        "path": str(path),
+        "scene": meta.get("scene") or rec.info.get("name"),
+        "kind": meta.get("kind", ""),
+        "started": meta.get("started", ""),
+        "duration_s": round(rec.duration_s, 2),
+        "modes": modes,
+        "outcome": outcome,
+        "complete": rec.complete,
+        "bytes": path.stat().st_size,
+    }
 
 
 def list_runs(root: Path) -> list[dict]:
@@ -143,6 +152,17 @@ def list_runs(root: Path) -> list[dict]:
         try:
             out.append(run_summary(p))
         except RecordError as e:
-            out.append({"path": str(p), "scene": "", "kind": "", "started": "", "duration_s": 0.0, "modes": [],
-                        "outcome": f"unreadable: {e}", "complete": False, "bytes": p.stat().st_size})
+            out.append(
+                {
+                    "path": str(p),
+                    "scene": "",
+                    "kind": "",
+                    "started": "",
+                    "duration_s": 0.0,
+                    "modes": [],
+                    "outcome": f"unreadable: {e}",
+                    "complete": False,
+                    "bytes": p.stat().st_size,
+                }
+            )
     return out

@@ -24,18 +24,28 @@ from .snapshot import FrameSource, candidates_out, console_snapshot, decision_ou
 
 
 def scene_from_info(info: dict) -> Scene:
-    geoms = [StaticGeom(type=g["type"], size=np.array(g["size"]), pos=np.array(g["pos"]),
-                        mat=np.array(g["mat"]).reshape(3, 3), name=g.get("name", ""),
-                        vertices=None if g.get("vertices") is None else np.array(g["vertices"]))
-             for g in info["geoms"]]
+    geoms = [
+        StaticGeom(
+            type=g["type"],
+            size=np.array(g["size"]),
+            pos=np.array(g["pos"]),
+            mat=np.array(g["mat"]).reshape(3, 3),
+            name=g.get("name", ""),
+            vertices=None if g.get("vertices") is None else np.array(g["vertices"]),
+        )
+        for g in info["geoms"]
+    ]
     mission = Mission(start=np.array(info["start"], dtype=float), goal=np.array(info["goal"], dtype=float))
-    return Scene(name=info["name"], path=Path(info.get("path", "")), mission=mission, geoms=geoms,
-                 notes=info.get("notes", ""))
+    return Scene(
+        name=info["name"], path=Path(info.get("path", "")), mission=mission, geoms=geoms, notes=info.get("notes", "")
+    )
 
 
 def _placeholder_jpeg(width: int, height: int, text: str) -> bytes:
     from PIL import Image, ImageDraw
+
     from ..grounding.overlay import encode_jpeg
+
     img = Image.new("RGB", (width, height), (18, 20, 24))
     d = ImageDraw.Draw(img)
     w = d.textlength(text)
@@ -95,8 +105,13 @@ class ReplayService(FrameSource):
         self._stop = threading.Event()
         self.thread = threading.Thread(target=self._run, name="replay", daemon=True)
         if not self.frames.t:  # a headless flight renders no FPV: say so where the image would be
-            self._put_frame(_placeholder_jpeg(self.camera.width, self.camera.height,
-                                              "no FPV frames in this record (a headless flight renders none)"))
+            self._put_frame(
+                _placeholder_jpeg(
+                    self.camera.width,
+                    self.camera.height,
+                    "no FPV frames in this record (a headless flight renders none)",
+                )
+            )
         self._publish()
 
     # --- the timeline --------------------------------------------------------------------------------
@@ -123,8 +138,14 @@ class ReplayService(FrameSource):
             last = now
 
     def replay_state(self) -> dict:
-        return {"file": str(self.path), "duration_s": round(self.duration_s, 3), "t": round(self._t, 3),
-                "playing": self._playing, "speed": self._speed, "complete": self.complete}
+        return {
+            "file": str(self.path),
+            "duration_s": round(self.duration_s, 3),
+            "t": round(self._t, 3),
+            "playing": self._playing,
+            "speed": self._speed,
+            "complete": self.complete,
+        }
 
     def replay_control(self, action: str, t: float | None = None, speed: float | None = None) -> dict:
         with self._lock:
@@ -157,8 +178,17 @@ class ReplayService(FrameSource):
             if a is not None and a.get("t_applied") is not None and a["t_applied"] <= t + 1e-9:
                 out.append(a)
             else:
-                out.append({**q, "outcome": "pending", "index": None, "key": None, "reason": "", "latency_s": None,
-                            "t_applied": None})
+                out.append(
+                    {
+                        **q,
+                        "outcome": "pending",
+                        "index": None,
+                        "key": None,
+                        "reason": "",
+                        "latency_s": None,
+                        "t_applied": None,
+                    }
+                )
         return out
 
     def _publish(self) -> None:
@@ -175,9 +205,19 @@ class ReplayService(FrameSource):
         decisions = self._decisions_at(t)
         self._seq += 1
         m = self.scene.mission
-        self._snapshot = console_snapshot(self._seq, tel, self.scene.name, m.start, m.goal, self.selector.name,
-                                          self.selector.reads_image, decisions[-1] if decisions else None,
-                                          candidates, self._frame_id, replay=self.replay_state())
+        self._snapshot = console_snapshot(
+            self._seq,
+            tel,
+            self.scene.name,
+            m.start,
+            m.goal,
+            self.selector.name,
+            self.selector.reads_image,
+            decisions[-1] if decisions else None,
+            candidates,
+            self._frame_id,
+            replay=self.replay_state(),
+        )
 
     def snapshot(self) -> dict:
         return self._snapshot
@@ -196,8 +236,10 @@ class ReplayService(FrameSource):
 
     @property
     def refusal(self) -> str:
-        return (f"this console replays a recorded flight ({self.path.name}): controls are disabled; "
-                f"run `vlmppi serve` to fly")
+        return (
+            f"this console replays a recorded flight ({self.path.name}): controls are disabled; "
+            f"run `vlmppi serve` to fly"
+        )
 
     def _refuse(self, *a, **kw):
         raise CommandError(self.refusal, 409)

@@ -42,9 +42,16 @@ class CommandError(ValueError):
 
 
 class MissionService(FrameSource):
-    def __init__(self, settings: Settings, scene: str = "apartment", start: str | None = None,
-                 goal: str | None = None, selector: str | None = None, time_scale: float = 1.0,
-                 fpv_hz: float = 12.0):
+    def __init__(
+        self,
+        settings: Settings,
+        scene: str = "apartment",
+        start: str | None = None,
+        goal: str | None = None,
+        selector: str | None = None,
+        time_scale: float = 1.0,
+        fpv_hz: float = 12.0,
+    ):
         self.settings = settings
         self.selector = make_selector(settings, selector)  # a missing key fails here, at start-up
         self.time_scale = float(time_scale)
@@ -74,12 +81,19 @@ class MissionService(FrameSource):
             old.vehicle.close()
         r = s.vehicle.radius_m
         vehicle = MujocoVehicle(scene, s, yaw=heading_to_goal(scene.mission))
-        grounding = GroundingScheduler(s.grounding, self.selector, self.camera, sim_time=self.time_scale <= 0,
-                                       line_width=s.camera.line_width_px)
-        self.loop = MissionLoop(settings=s, scene=scene, esdf=esdf, vehicle=vehicle,
-                                planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r),
-                                clock=WallClock(self.time_scale), grounding=grounding,
-                                query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919))
+        grounding = GroundingScheduler(
+            s.grounding, self.selector, self.camera, sim_time=self.time_scale <= 0, line_width=s.camera.line_width_px
+        )
+        self.loop = MissionLoop(
+            settings=s,
+            scene=scene,
+            esdf=esdf,
+            vehicle=vehicle,
+            planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r),
+            clock=WallClock(self.time_scale),
+            grounding=grounding,
+            query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919),
+        )
         if self._instruction:
             grounding.set_instruction(self._instruction)
         self.scene = scene
@@ -175,8 +189,9 @@ class MissionService(FrameSource):
             for row, k in enumerate(plan.modes):
                 cands[k] = plan.states[row, :, 0:3]
                 feas[k] = bool(plan.feasible[row]) and loop.enabled[k]
-        overlay = fpv_overlay(image, cands, feas, st.R, st.p, self.camera, self.settings.camera.line_width_px,
-                              highlight=loop.mode)
+        overlay = fpv_overlay(
+            image, cands, feas, st.R, st.p, self.camera, self.settings.camera.line_width_px, highlight=loop.mode
+        )
         jpeg = encode_jpeg(overlay, 80)
         if self.active:
             loop.recorder.fpv(st.t, jpeg)
@@ -194,10 +209,17 @@ class MissionService(FrameSource):
         self._seq += 1
         m = self.scene.mission
         self._snapshot = console_snapshot(
-            self._seq, tel, self.scene.name, m.start, m.goal, self.selector.name, self.selector.reads_image,
+            self._seq,
+            tel,
+            self.scene.name,
+            m.start,
+            m.goal,
+            self.selector.name,
+            self.selector.reads_image,
             g.decisions[-1].as_dict() if g.decisions else None,
             [] if plan is None else candidates_out(plan.modes, plan.states, plan.feasible, loop.enabled),
-            self._frame_id)
+            self._frame_id,
+        )
 
     def snapshot(self) -> dict:
         return self._snapshot
@@ -216,8 +238,9 @@ class MissionService(FrameSource):
         loop = self.loop
         if not loop.recorder.dead:
             return
-        loop.recorder = open_recorder(self.settings, self.scene, "serve",
-                                      {"selector": self.selector.name, "time_scale": self.time_scale})
+        loop.recorder = open_recorder(
+            self.settings, self.scene, "serve", {"selector": self.selector.name, "time_scale": self.time_scale}
+        )
         for name, args, ok, message in self._early_commands:
             loop.recorder.command(0.0, name, args, ok, message)
         self._early_commands.clear()
@@ -250,6 +273,7 @@ class MissionService(FrameSource):
                 raise
             self._note(name, args, True, "" if res is None else str(res))
             return res
+
         return self.call(body)
 
     # --- commands (API threads) ---------------------------------------------------------------------
@@ -278,6 +302,7 @@ class MissionService(FrameSource):
             self.active = True  # with no instruction yet the loop flies the default mode at once
             self._open_record()
             return "waiting" if self.loop.grounding.instruction else "flying"
+
         args = {k: v for k, v in (("scene", scene), ("start", start), ("goal", goal)) if v is not None}
         return self._recorded("start", {k: list(v) if isinstance(v, tuple) else v for k, v in args.items()}, fn, check)
 
@@ -286,6 +311,7 @@ class MissionService(FrameSource):
             self._require_flying()
             self.loop.hold(self.loop.vehicle.state(), "operator hold", kind="operator")
             return self.loop.flight_state
+
         return self._recorded("hold", {}, fn)
 
     def resume(self) -> str:
@@ -295,6 +321,7 @@ class MissionService(FrameSource):
                 raise CommandError(f"nothing to resume: the drone is {self.loop.flight_state}")
             self.loop.resume()
             return self.loop.flight_state
+
         return self._recorded("resume", {}, fn)
 
     def land(self) -> str:
@@ -302,6 +329,7 @@ class MissionService(FrameSource):
             self._require_flying()
             self.loop.land(self.loop.vehicle.state())
             return self.loop.flight_state
+
         return self._recorded("land", {}, fn)
 
     def reset(self) -> str:
@@ -309,6 +337,7 @@ class MissionService(FrameSource):
             self._note("reset", {}, True, "reset to the start")  # into the record of the flight it ends
             self._build(self.scene)
             return "idle"
+
         return self.call(fn)
 
     def command(self, text: str) -> str:
@@ -321,6 +350,7 @@ class MissionService(FrameSource):
             if self.loop.locked:
                 return "instruction stored; a mode is locked, so the selector's choice waits for Auto"
             return "instruction sent to the selector"
+
         return self._recorded("instruction", {"text": str(text)[:500]}, fn, check)
 
     def lock_mode(self, mode) -> str | None:
@@ -330,6 +360,7 @@ class MissionService(FrameSource):
         def fn(index):
             self.loop.lock(index, self.loop.vehicle.state().t)
             return None if index is None else MODES[index].key
+
         return self._recorded("lock" if mode is not None else "auto", {"mode": mode}, fn, check)
 
     def patch_mode(self, key: str, enabled: bool | None, params: dict | None) -> dict:
@@ -341,8 +372,11 @@ class MissionService(FrameSource):
                 return None
             unknown = sorted(set(params) - set(type(current).model_fields))
             if unknown:
-                raise CommandError(f"unknown parameter(s) for {mode.key}: {', '.join(unknown)}; "
-                                   f"known: {', '.join(type(current).model_fields)}", 422)
+                raise CommandError(
+                    f"unknown parameter(s) for {mode.key}: {', '.join(unknown)}; "
+                    f"known: {', '.join(type(current).model_fields)}",
+                    422,
+                )
             return type(current).model_validate({**current.model_dump(), **params})  # ranges -> ValidationError
 
         def fn(new):
@@ -357,6 +391,7 @@ class MissionService(FrameSource):
                 loop.planner.refresh_mode_params()
                 loop.query_planner.refresh_mode_params()
             return self.mode_info(mode.index)
+
         return self._recorded("patch_mode", {"mode": mode.key, "enabled": enabled, "params": params}, fn, check)
 
     def mode_info(self, index: int) -> dict:
@@ -365,4 +400,3 @@ class MissionService(FrameSource):
     def _require_flying(self) -> None:
         if not self.active:
             raise CommandError(f"no mission is flying (state: {self.snapshot()['flight_state']}); start one first")
-

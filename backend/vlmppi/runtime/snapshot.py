@@ -20,8 +20,15 @@ def mode_out(settings, index: int, enabled: bool) -> dict:
     """One entry of /api/modes: the catalog's fields, whether it is on the menu, its guide parameters."""
     m = MODES[index]
     params = getattr(settings.modes, m.key).model_dump()
-    return {"index": m.index, "key": m.key, "name": m.name, "colour": m.colour, "description": m.description,
-            "enabled": bool(enabled), "params": {k: list(v) if isinstance(v, tuple) else v for k, v in params.items()}}
+    return {
+        "index": m.index,
+        "key": m.key,
+        "name": m.name,
+        "colour": m.colour,
+        "description": m.description,
+        "enabled": bool(enabled),
+        "params": {k: list(v) if isinstance(v, tuple) else v for k, v in params.items()},
+    }
 
 
 def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> list[dict]:
@@ -29,22 +36,69 @@ def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> l
     out = []
     for row, k in enumerate(modes):
         pts = np.asarray(states[row])[::2, 0:3]
-        out.append({"index": k, "key": MODES[k].key, "colour": MODES[k].colour, "feasible": bool(feasible[row]),
-                    "enabled": bool(enabled[k]), "points": np.round(pts, 3).tolist()})
+        out.append(
+            {
+                "index": k,
+                "key": MODES[k].key,
+                "colour": MODES[k].colour,
+                "feasible": bool(feasible[row]),
+                "enabled": bool(enabled[k]),
+                "points": np.round(pts, 3).tolist(),
+            }
+        )
     return out
 
 
-def console_snapshot(seq: int, tel: dict, scene_name: str, start, goal, selector_name: str, reads_image: bool,
-                     last_decision: dict | None, candidates: list[dict], fpv_frame: int, replay: dict | None = None) -> dict:
+def console_snapshot(
+    seq: int,
+    tel: dict,
+    scene_name: str,
+    start,
+    goal,
+    selector_name: str,
+    reads_image: bool,
+    last_decision: dict | None,
+    candidates: list[dict],
+    fpv_frame: int,
+    replay: dict | None = None,
+) -> dict:
     """``tel`` is MissionLoop.telemetry (or its record); the rest is what the console adds around it."""
     sel = tel.get("selector") or {"status": "idle", "latency_estimate_s": 0.0, "failures_in_row": 0}
-    snap = {k: tel[k] for k in ("t", "flight_state", "hold_reason", "mode", "mode_index", "mode_source", "position",
-                                "velocity", "yaw", "speed_mps", "altitude_m", "clearance_m", "instruction", "planner_ms")}
-    snap.update(seq=seq, scene=scene_name, start=list(map(float, start)), goal=list(map(float, goal)),
-                fpv_frame=fpv_frame, candidates=candidates,
-                selector={"name": selector_name, "reads_image": reads_image, "status": sel["status"],
-                          "latency_estimate_s": sel["latency_estimate_s"], "failures_in_row": sel["failures_in_row"],
-                          "last_decision": decision_out(last_decision)})
+    snap = {
+        k: tel[k]
+        for k in (
+            "t",
+            "flight_state",
+            "hold_reason",
+            "mode",
+            "mode_index",
+            "mode_source",
+            "position",
+            "velocity",
+            "yaw",
+            "speed_mps",
+            "altitude_m",
+            "clearance_m",
+            "instruction",
+            "planner_ms",
+        )
+    }
+    snap.update(
+        seq=seq,
+        scene=scene_name,
+        start=list(map(float, start)),
+        goal=list(map(float, goal)),
+        fpv_frame=fpv_frame,
+        candidates=candidates,
+        selector={
+            "name": selector_name,
+            "reads_image": reads_image,
+            "status": sel["status"],
+            "latency_estimate_s": sel["latency_estimate_s"],
+            "failures_in_row": sel["failures_in_row"],
+            "last_decision": decision_out(last_decision),
+        },
+    )
     snap["t"] = round(float(snap["t"]), 3)
     if replay is not None:
         snap["replay"] = replay

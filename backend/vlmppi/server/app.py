@@ -21,13 +21,32 @@ from ..grounding.scheduler import InstructionError
 from ..modes import MODES
 from ..runtime.service import CommandError, MissionService
 from ..world.scene import SceneError, list_scenes, load_scene
-from .models import (Ack, CommandRequest, DecisionOut, ErrorOut, Health, ModeInfo, ModePatch, ModeRequest,
-                     ReplayControl, ReplayState, SceneInfo, StartRequest, Telemetry)
+from .models import (
+    Ack,
+    CommandRequest,
+    DecisionOut,
+    ErrorOut,
+    Health,
+    ModeInfo,
+    ModePatch,
+    ModeRequest,
+    ReplayControl,
+    ReplayState,
+    SceneInfo,
+    StartRequest,
+    Telemetry,
+)
 
 log = logging.getLogger(__name__)
 FRONTEND = REPO_ROOT / "frontend"
-ERRORS = {400: {"model": ErrorOut}, 401: {"model": ErrorOut}, 403: {"model": ErrorOut}, 404: {"model": ErrorOut},
-          409: {"model": ErrorOut}, 422: {"model": ErrorOut}}
+ERRORS = {
+    400: {"model": ErrorOut},
+    401: {"model": ErrorOut},
+    403: {"model": ErrorOut},
+    404: {"model": ErrorOut},
+    409: {"model": ErrorOut},
+    422: {"model": ErrorOut},
+}
 
 
 def is_loopback(host: str) -> bool:
@@ -39,12 +58,20 @@ def is_loopback(host: str) -> bool:
         return False
 
 
-def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int | None = None,
-               token: str | None = None, telemetry_hz: float = 25.0) -> FastAPI:
+def create_app(
+    service: MissionService,
+    host: str = "127.0.0.1",
+    viser_port: int | None = None,
+    token: str | None = None,
+    telemetry_hz: float = 25.0,
+) -> FastAPI:
     token = token if token is not None else os.environ.get("VLMPPI_TOKEN") or None
     need_token = not is_loopback(host)
-    app = FastAPI(title="vlmppi operator console", version=__version__,
-                  description="Language-conditioned drone navigation: mission control, telemetry, FPV overlay.")
+    app = FastAPI(
+        title="vlmppi operator console",
+        version=__version__,
+        description="Language-conditioned drone navigation: mission control, telemetry, FPV overlay.",
+    )
     app.state.service = service
     app.state.stopping = stopping = threading.Event()  # set when the server shuts down: streams end
     replay = hasattr(service, "replay_state")
@@ -66,8 +93,11 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
 
     @app.exception_handler(HTTPException)
     async def _http(request: Request, exc: HTTPException):
-        return JSONResponse(status_code=exc.status_code, content={"detail": str(exc.detail), "errors": []},
-                            headers=getattr(exc, "headers", None))
+        return JSONResponse(
+            status_code=exc.status_code,
+            content={"detail": str(exc.detail), "errors": []},
+            headers=getattr(exc, "headers", None),
+        )
 
     def fail(status: int, message: str):
         raise HTTPException(status_code=status, detail=message)
@@ -77,13 +107,19 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
         if not need_token:
             return
         if not token:
-            fail(403, "control is disabled: the console is bound to a non-loopback address without VLMPPI_TOKEN; "
-                      "you can watch only")
+            fail(
+                403,
+                "control is disabled: the console is bound to a non-loopback address without VLMPPI_TOKEN; "
+                "you can watch only",
+            )
         auth = request.headers.get("authorization", "")
         given = auth[7:] if auth.lower().startswith("bearer ") else ""
         if not given or not secrets.compare_digest(given, token):
-            raise HTTPException(status_code=401, detail="a valid bearer token is required for control calls",
-                                headers={"WWW-Authenticate": "Bearer"})
+            raise HTTPException(
+                status_code=401,
+                detail="a valid bearer token is required for control calls",
+                headers={"WWW-Authenticate": "Bearer"},
+            )
 
     def run(fn, *a, **kw):
         try:
@@ -103,10 +139,16 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
     @app.get("/api/health", response_model=Health)
     def health():
         snap = service.snapshot()
-        return Health(version=__version__, scene=service.scene.name, selector=service.selector.name,
-                      flight_state=snap["flight_state"], time_scale=service.time_scale,
-                      control_requires_token=need_token, replay=replay,
-                      record=None if replay or service.loop.recorder.dead else str(service.loop.recorder.path))
+        return Health(
+            version=__version__,
+            scene=service.scene.name,
+            selector=service.selector.name,
+            flight_state=snap["flight_state"],
+            time_scale=service.time_scale,
+            control_requires_token=need_token,
+            replay=replay,
+            record=None if replay or service.loop.recorder.dead else str(service.loop.recorder.path),
+        )
 
     @app.get("/api/modes", response_model=list[ModeInfo])
     def modes():
@@ -155,12 +197,21 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
                     if frame is None:
                         continue
                     last = fid
-                    yield (b"Content-Type: image/jpeg\r\nContent-Length: " + str(len(frame)).encode()
-                           + b"\r\nX-Frame-Id: " + str(fid).encode() + b"\r\n\r\n" + frame + b"\r\n--frame\r\n")
+                    yield (
+                        b"Content-Type: image/jpeg\r\nContent-Length: "
+                        + str(len(frame)).encode()
+                        + b"\r\nX-Frame-Id: "
+                        + str(fid).encode()
+                        + b"\r\n\r\n"
+                        + frame
+                        + b"\r\n--frame\r\n"
+                    )
             finally:
                 service.watch(-1)
-        return StreamingResponse(frames(), media_type="multipart/x-mixed-replace; boundary=frame",
-                                 headers={"Cache-Control": "no-store"})
+
+        return StreamingResponse(
+            frames(), media_type="multipart/x-mixed-replace; boundary=frame", headers={"Cache-Control": "no-store"}
+        )
 
     @app.websocket("/ws/telemetry")
     async def ws_telemetry(ws: WebSocket):
@@ -240,8 +291,11 @@ def create_app(service: MissionService, host: str = "127.0.0.1", viser_port: int
     @app.get("/api/console-config", include_in_schema=False)
     def console_config(request: Request):
         host = request.url.hostname or "127.0.0.1"
-        return {"viser_url": f"http://{host}:{viser_port}" if viser_port else None, "control_requires_token": need_token,
-                "replay": replay}
+        return {
+            "viser_url": f"http://{host}:{viser_port}" if viser_port else None,
+            "control_requires_token": need_token,
+            "replay": replay,
+        }
 
     @app.get("/", include_in_schema=False)
     def index():

@@ -44,8 +44,10 @@ class DecisionOut(BaseModel):
     t_applied: float | None
     instruction: str
     selector: str
-    outcome: str = Field(description="pending, ok, or the failure's cause: timeout, http, connection, unparseable, "
-                                     "out_of_range, infeasible, no_match, error")
+    outcome: str = Field(
+        description="pending, ok, or the failure's cause: timeout, http, connection, unparseable, "
+        "out_of_range, infeasible, no_match, error"
+    )
     index: int | None
     key: str | None
     reason: str
@@ -72,6 +74,7 @@ class SelectorStatus(BaseModel):
 
 class ReplayState(BaseModel):
     """Where a replay is on its record's timeline (vlmppi replay)."""
+
     file: str
     duration_s: float
     t: float = Field(description="the record time shown, seconds")
@@ -89,6 +92,7 @@ class ReplayControl(BaseModel):
 
 class Telemetry(BaseModel):
     """One snapshot of the mission: what /api/state returns and /ws/telemetry streams."""
+
     seq: int
     t: float = Field(description="mission (sim) time, seconds")
     scene: str
@@ -134,7 +138,8 @@ class ModePatch(BaseModel):
     model_config = ConfigDict(extra="forbid")
     enabled: bool | None = None
     params: dict[str, float | bool | list[float]] | None = Field(
-        None, description="guide parameters of the mode, validated against their ranges (e.g. delta_ref_m)")
+        None, description="guide parameters of the mode, validated against their ranges (e.g. delta_ref_m)"
+    )
 
 
 class Ack(BaseModel):
@@ -148,20 +153,34 @@ class ErrorOut(BaseModel):
     errors: list[dict] = []
 
 
-MESSAGES = {"Telemetry": Telemetry, "Health": Health, "ModeInfo": ModeInfo, "SceneInfo": SceneInfo,
-            "DecisionOut": DecisionOut, "StartRequest": StartRequest, "CommandRequest": CommandRequest,
-            "ModeRequest": ModeRequest, "ModePatch": ModePatch, "Ack": Ack, "ErrorOut": ErrorOut,
-            "ReplayState": ReplayState, "ReplayControl": ReplayControl}
+MESSAGES = {
+    "Telemetry": Telemetry,
+    "Health": Health,
+    "ModeInfo": ModeInfo,
+    "SceneInfo": SceneInfo,
+    "DecisionOut": DecisionOut,
+    "StartRequest": StartRequest,
+    "CommandRequest": CommandRequest,
+    "ModeRequest": ModeRequest,
+    "ModePatch": ModePatch,
+    "Ack": Ack,
+    "ErrorOut": ErrorOut,
+    "ReplayState": ReplayState,
+    "ReplayControl": ReplayControl,
+}
 
 
 def api_schema() -> dict:
     """JSON schema of every API message, for the frontend and other clients (shared/api.schema.json)."""
     from pydantic.json_schema import models_json_schema
-    _, top = models_json_schema([(m, "validation") for m in MESSAGES.values()],
-                                title="vlmppi API messages", ref_template="#/$defs/{model}")
+
+    _, top = models_json_schema(
+        [(m, "validation") for m in MESSAGES.values()], title="vlmppi API messages", ref_template="#/$defs/{model}"
+    )
     return top
 
 
 def api_schema_text() -> str:
     import json
+
     return json.dumps(api_schema(), indent=2, sort_keys=True) + "\n"

@@ -46,17 +46,28 @@ def add_scene(server, scene: Scene, root: str = "/scene") -> None:
             hull = ConvexHull(v)
             api.add_mesh_simple(name, vertices=v.astype(np.float32), faces=hull.simplices.astype(np.uint32), color=rgb)
         elif t == mujoco.mjtGeom.mjGEOM_PLANE:
-            api.add_grid(name, width=float(2 * s[0]) if s[0] > 0 else 20.0, height=float(2 * s[1]) if s[1] > 0 else 20.0,
-                         position=pos, wxyz=wxyz)
+            api.add_grid(
+                name,
+                width=float(2 * s[0]) if s[0] > 0 else 20.0,
+                height=float(2 * s[1]) if s[1] > 0 else 20.0,
+                position=pos,
+                wxyz=wxyz,
+            )
 
 
 class ViserBridge:
     def __init__(self, service, host: str = "127.0.0.1", port: int = 8080, rate_hz: float = 10.0):
         import viser
+
         self.service = service
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
-        self.server.gui.configure_theme(control_layout="collapsible", control_width="small", dark_mode=True,
-                                        show_logo=False, show_share_button=False)
+        self.server.gui.configure_theme(
+            control_layout="collapsible",
+            control_width="small",
+            dark_mode=True,
+            show_logo=False,
+            show_share_button=False,
+        )
         self.rate_hz = rate_hz
         self._scene_name = None
         self._stop = threading.Event()
@@ -74,8 +85,12 @@ class ViserBridge:
         sc = self.service.scene
         api = self.server.scene
         add_scene(self.server, sc)
-        api.add_icosphere("/mission/start", radius=0.12, color=(60, 200, 90), position=tuple(map(float, sc.mission.start)))
-        api.add_icosphere("/mission/goal", radius=0.12, color=(230, 60, 50), position=tuple(map(float, sc.mission.goal)))
+        api.add_icosphere(
+            "/mission/start", radius=0.12, color=(60, 200, 90), position=tuple(map(float, sc.mission.start))
+        )
+        api.add_icosphere(
+            "/mission/goal", radius=0.12, color=(230, 60, 50), position=tuple(map(float, sc.mission.goal))
+        )
         self._scene_name = sc.name
         # look at the mission from behind and above the start
         m = sc.mission
@@ -89,9 +104,15 @@ class ViserBridge:
         cam = self.service.camera
         fov = 2 * np.arctan(0.5 * cam.height / cam.fy)
         # the frustum looks down its +z: the camera's optical frame in the body frame
-        self.frustum = api.add_camera_frustum("/drone/fpv", fov=float(fov), aspect=cam.width / cam.height, scale=0.25,
-                                              position=tuple(map(float, cam.t_BC)), wxyz=_wxyz(cam.R_CB.T),
-                                              color=(40, 40, 40))
+        self.frustum = api.add_camera_frustum(
+            "/drone/fpv",
+            fov=float(fov),
+            aspect=cam.width / cam.height,
+            scale=0.25,
+            position=tuple(map(float, cam.t_BC)),
+            wxyz=_wxyz(cam.R_CB.T),
+            color=(40, 40, 40),
+        )
 
     def _run(self) -> None:
         period = 1.0 / self.rate_hz
@@ -121,10 +142,12 @@ class ViserBridge:
             segs = np.stack([pts[:-1], pts[1:]], axis=1)  # (M-1, 2, 3): one batched line-segment call each
             flown = c["index"] == snap["mode_index"]
             colour = hex_rgb(c["colour"]) if c["feasible"] and c["enabled"] else (120, 120, 120)
-            api.add_line_segments(f"/candidates/{c['key']}", points=segs, colors=colour,
-                                  thickness=0.05 if flown else 0.02)
+            api.add_line_segments(
+                f"/candidates/{c['key']}", points=segs, colors=colour, thickness=0.05 if flown else 0.02
+            )
         trail = self.service.trail()
         if len(trail) >= 2:
             t = trail[:: max(1, len(trail) // 400)].astype(np.float32)
-            api.add_line_segments("/trail", points=np.stack([t[:-1], t[1:]], axis=1), colors=(30, 30, 30),
-                                  thickness=0.015)
+            api.add_line_segments(
+                "/trail", points=np.stack([t[:-1], t[1:]], axis=1), colors=(30, 30, 30), thickness=0.015
+            )

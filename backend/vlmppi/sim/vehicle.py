@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 import mujoco
 import numpy as np
 
@@ -37,8 +36,8 @@ class MujocoVehicle:
 
     def state(self) -> VehicleState:
         qa, va = self.sim.qpos_adr, self.sim.qvel_adr
-        p = np.array(self.data.qpos[qa:qa + 3])
-        v = np.array(self.data.qvel[va:va + 3])
+        p = np.array(self.data.qpos[qa : qa + 3])
+        v = np.array(self.data.qvel[va : va + 3])
         R = np.array(self.data.xmat[self.sim.body_id]).reshape(3, 3)
         return VehicleState(t=float(self.data.time), p=p, v=v, yaw=yaw_of(R), R=R)
 
@@ -50,7 +49,7 @@ class MujocoVehicle:
         d = self.data
         va = self.sim.qvel_adr
         R = d.xmat[self.sim.body_id].reshape(3, 3)
-        f = self.fc.thrusts(R, d.qvel[va + 3:va + 6], d.qvel[va:va + 3], self._cmd_v, self._cmd_r, self.dt)
+        f = self.fc.thrusts(R, d.qvel[va + 3 : va + 6], d.qvel[va : va + 3], self._cmd_v, self._cmd_r, self.dt)
         d.ctrl[self.sim.actuator_ids] = f
         mujoco.mj_step(self.model, d)
         if d.ncon and not self._collided:
@@ -78,6 +77,7 @@ class MujocoVehicle:
         """The FPV camera image (H, W, 3) uint8 at the current state; the renderer is made on first use."""
         if self._renderer is None:
             from .render import FpvRenderer
+
             c = self.settings.camera
             self._renderer = FpvRenderer(self.model, DRONE_PREFIX + "fpv", c.width, c.height, c.shadows)
         return self._renderer.render(self.data)

@@ -54,6 +54,7 @@ def _sdf_local(g: StaticGeom, q: np.ndarray) -> np.ndarray:
 @dataclass
 class Esdf:
     """A grid of signed distances at lattice nodes ``origin + voxel * (i, j, k)``."""
+
     origin: np.ndarray  # (3,)
     voxel: float
     grid: np.ndarray  # (nx, ny, nz) float32, metres
@@ -65,7 +66,7 @@ class Esdf:
         # the 8 corner values of every cell in one row, so a lookup is one row gather and three lerps
         nx, ny, nz = (int(v) for v in self.shape)
         g = torch.nn.functional.pad(g[None, None], (0, 1, 0, 1, 0, 1), mode="replicate")[0, 0]
-        corners = [g[i:i + nx, j:j + ny, k:k + nz] for i in (0, 1) for j in (0, 1) for k in (0, 1)]
+        corners = [g[i : i + nx, j : j + ny, k : k + nz] for i in (0, 1) for j in (0, 1) for k in (0, 1)]
         self._t_cells = torch.stack(corners, dim=-1).reshape(-1, 8).contiguous().to(self.device)
         self._origin = torch.as_tensor(self.origin, dtype=torch.float32, device=self.device)
         self._hi = torch.as_tensor(self.shape - 1 - 1e-4, dtype=torch.float32, device=self.device)
@@ -89,7 +90,7 @@ class Esdf:
     def query_planar(self, p: torch.Tensor) -> torch.Tensor:
         """The same lookup for points given components first, p (3, ...) (the planner's layout)."""
         extra = (1,) * (p.dim() - 1)
-        idx = ((p - self._origin.view(3, *extra)) * (1.0 / self.voxel))
+        idx = (p - self._origin.view(3, *extra)) * (1.0 / self.voxel)
         idx = torch.minimum(idx.clamp_(min=0.0), self._hi.view(3, *extra))
         i0 = idx.floor()
         f = idx - i0
@@ -103,11 +104,12 @@ class Esdf:
 
     def distance_at(self, p) -> float:
         """The same trilinear value for one point, in plain numpy (a torch call costs ~0.1 ms of overhead)."""
-        idx = np.minimum(np.maximum((np.asarray(p, dtype=np.float64) - self.origin) / self.voxel, 0.0),
-                         self.shape - 1 - 1e-4)
+        idx = np.minimum(
+            np.maximum((np.asarray(p, dtype=np.float64) - self.origin) / self.voxel, 0.0), self.shape - 1 - 1e-4
+        )
         i, j, k = idx.astype(int)
         fx, fy, fz = idx - (i, j, k)
-        c = self.grid[i:i + 2, j:j + 2, k:k + 2].astype(np.float64)
+        c = self.grid[i : i + 2, j : j + 2, k : k + 2].astype(np.float64)
         c = c[0] * (1 - fx) + c[1] * fx
         c = c[0] * (1 - fy) + c[1] * fy
         return float(c[0] * (1 - fz) + c[1] * fz)
@@ -166,8 +168,7 @@ def build_esdf(scene: Scene, voxel: float, padding: float, device: str = "cpu") 
     return Esdf(origin=lo, voxel=voxel, grid=sdf.reshape(tuple(n)).astype(np.float32), device=device)
 
 
-def load_or_build_esdf(scene: Scene, voxel: float, padding: float, cache_dir: Path | None,
-                       device: str = "cpu") -> Esdf:
+def load_or_build_esdf(scene: Scene, voxel: float, padding: float, cache_dir: Path | None, device: str = "cpu") -> Esdf:
     """The scene's ESDF from the disk cache (keyed by its geometry), or built and cached."""
     key = f"{scene.content_hash}-v{voxel:.4f}-p{padding:.3f}-f{ESDF_FORMAT}.npz"
     path = Path(cache_dir) / key if cache_dir else None

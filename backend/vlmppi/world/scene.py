@@ -86,8 +86,12 @@ class Scene:
 
 
 SUPPORTED = {
-    mujoco.mjtGeom.mjGEOM_PLANE, mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE,
-    mujoco.mjtGeom.mjGEOM_ELLIPSOID, mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_BOX,
+    mujoco.mjtGeom.mjGEOM_PLANE,
+    mujoco.mjtGeom.mjGEOM_SPHERE,
+    mujoco.mjtGeom.mjGEOM_CAPSULE,
+    mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+    mujoco.mjtGeom.mjGEOM_CYLINDER,
+    mujoco.mjtGeom.mjGEOM_BOX,
     mujoco.mjtGeom.mjGEOM_MESH,
 }
 
@@ -142,17 +146,25 @@ def static_geoms(model: mujoco.MjModel, data: mujoco.MjData, skip_body_ids: set[
         t = int(model.geom_type[i])
         if t not in SUPPORTED:
             name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, i) or f"#{i}"
-            raise SceneError(f"geom {name}: type {mujoco.mjtGeom(t).name} is not supported "
-                             "(use box, sphere, capsule, cylinder, ellipsoid, mesh or plane)")
+            raise SceneError(
+                f"geom {name}: type {mujoco.mjtGeom(t).name} is not supported "
+                "(use box, sphere, capsule, cylinder, ellipsoid, mesh or plane)"
+            )
         verts = None
         if t == mujoco.mjtGeom.mjGEOM_MESH:
             mid = int(model.geom_dataid[i])
             a, n = int(model.mesh_vertadr[mid]), int(model.mesh_vertnum[mid])
-            verts = np.array(model.mesh_vert[a:a + n], dtype=np.float64)
-        out.append(StaticGeom(type=t, size=np.array(model.geom_size[i], dtype=np.float64),
-                              pos=np.array(data.geom_xpos[i]), mat=np.array(data.geom_xmat[i]).reshape(3, 3),
-                              name=mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, i) or "",
-                              vertices=verts))
+            verts = np.array(model.mesh_vert[a : a + n], dtype=np.float64)
+        out.append(
+            StaticGeom(
+                type=t,
+                size=np.array(model.geom_size[i], dtype=np.float64),
+                pos=np.array(data.geom_xpos[i]),
+                mat=np.array(data.geom_xmat[i]).reshape(3, 3),
+                name=mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, i) or "",
+                vertices=verts,
+            )
+        )
     return out
 
 

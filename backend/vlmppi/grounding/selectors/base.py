@@ -24,6 +24,7 @@ class SelectorError(Exception):
 @dataclass
 class Candidates:
     """What a selector may look at besides the image: each mode's trajectory and feasibility."""
+
     states: np.ndarray  # (K, H+1, 7) world [p, v, yaw]
     feasible: np.ndarray  # (K,) bool
     min_gap: np.ndarray  # (K,) metres

@@ -23,10 +23,12 @@ class GeminiSelector:
     def __init__(self, cfg: GeminiSelectorConfig, timeout_s: float):
         from google import genai
         from google.genai import types
+
         key = cfg.api_key or os.environ.get("GEMINI_API_KEY")
         if not key:
-            raise SelectorError("config", "the gemini selector needs a key: set GEMINI_API_KEY "
-                                          "(or VLMPPI_GROUNDING__GEMINI__API_KEY)")
+            raise SelectorError(
+                "config", "the gemini selector needs a key: set GEMINI_API_KEY (or VLMPPI_GROUNDING__GEMINI__API_KEY)"
+            )
         self.cfg = cfg
         self.types = types
         opts = {"timeout": int(timeout_s * 1000)}  # the SDK takes milliseconds
@@ -35,8 +37,9 @@ class GeminiSelector:
         self.client = genai.Client(api_key=key, vertexai=False, http_options=types.HttpOptions(**opts))
 
     def select(self, image_jpeg: bytes | None, instruction: str, candidates: Candidates, prompt: str) -> Choice:
-        from google.genai import errors
         import httpx2
+        from google.genai import errors
+
         t = self.types
         contents = ([t.Part.from_bytes(data=image_jpeg, mime_type="image/jpeg")] if image_jpeg else []) + [prompt]
         config = t.GenerateContentConfig(response_mime_type="application/json", response_schema=GEMINI_SCHEMA)

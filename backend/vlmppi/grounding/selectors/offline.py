@@ -19,28 +19,50 @@ from .base import Candidates, Choice, SelectorError
 
 # a few ways to say each mode's intent; the evaluation paraphrases (benchmarks/paraphrases.yaml) are others
 INTENTS: dict[str, list[str]] = {
-    "shortest": ["fly to the goal efficiently", "take the shortest path", "go straight to the goal",
-                 "the most direct route", "just get there normally"],
-    "safe_center": ["fly safely and keep away from obstacles", "stay in the middle of the free space",
-                    "keep a safe distance from everything", "be careful, maximum clearance"],
+    "shortest": [
+        "fly to the goal efficiently",
+        "take the shortest path",
+        "go straight to the goal",
+        "the most direct route",
+        "just get there normally",
+    ],
+    "safe_center": [
+        "fly safely and keep away from obstacles",
+        "stay in the middle of the free space",
+        "keep a safe distance from everything",
+        "be careful, maximum clearance",
+    ],
     "left_hug": ["fly along the left wall", "keep to the left side", "stay on the left"],
     "right_hug": ["fly along the right wall", "keep to the right side", "stay on the right"],
-    "high_fly": ["fly higher to avoid obstacles", "go over the obstacles", "climb and fly high",
-                 "gain altitude, fly near the ceiling"],
-    "aggressive": ["go as fast as you can", "fly fast, hurry", "maximum speed, be quick",
-                   "race to the goal"],
+    "high_fly": [
+        "fly higher to avoid obstacles",
+        "go over the obstacles",
+        "climb and fly high",
+        "gain altitude, fly near the ceiling",
+    ],
+    "aggressive": ["go as fast as you can", "fly fast, hurry", "maximum speed, be quick", "race to the goal"],
 }
 
 # cue words: (pattern, mode, weight); direction words decide the hug modes
 CUES: list[tuple[str, str, float]] = [
     (r"\bleft\b|\bport\b", "left_hug", 0.6),
     (r"\bright\b(?!\s+(?:now|away|there|here|to the goal))|\bstarboard\b", "right_hug", 0.6),
-    (r"\bhigh(?:er|est)?\b|\babove\b|\bover\b|\bclimb|\baltitude\b|\bceiling\b|\bup\b|\bsoar|\belevat|\bovert",
-     "high_fly", 0.45),
-    (r"\bfast(?:er|est)?\b|\bquick|\bhurry|\brush|\bspeed|\basap\b|\bfull throttle\b|\bzoom|\brace\b|\brapid",
-     "aggressive", 0.45),
-    (r"\bsafe(?:ly|st|r)?\b|\bcareful|\bclear(?:ance)?\b|\baway from\b|\bdistance\b|\bmiddle\b|\bcent(?:er|re)\b"
-     r"|\bcautious|\bgentl|\bavoid (?:hitting|touching|bumping)", "safe_center", 0.45),
+    (
+        r"\bhigh(?:er|est)?\b|\babove\b|\bover\b|\bclimb|\baltitude\b|\bceiling\b|\bup\b|\bsoar|\belevat|\bovert",
+        "high_fly",
+        0.45,
+    ),
+    (
+        r"\bfast(?:er|est)?\b|\bquick|\bhurry|\brush|\bspeed|\basap\b|\bfull throttle\b|\bzoom|\brace\b|\brapid",
+        "aggressive",
+        0.45,
+    ),
+    (
+        r"\bsafe(?:ly|st|r)?\b|\bcareful|\bclear(?:ance)?\b|\baway from\b|\bdistance\b|\bmiddle\b|\bcent(?:er|re)\b"
+        r"|\bcautious|\bgentl|\bavoid (?:hitting|touching|bumping)",
+        "safe_center",
+        0.45,
+    ),
     (r"\befficien|\bdirect|\bshort(?:est)?\b|\bstraight\b|\bquickest route\b|\bnormal", "shortest", 0.35),
 ]
 NEGATION = re.compile(r"\b(?:not|don'?t|do not|never|avoid|no)\b(?:\s+\w+){0,3}\s*$")
@@ -53,7 +75,7 @@ def cue_scores(text: str) -> np.ndarray:
     idx = {m.key: m.index for m in MODES}
     for pattern, key, w in CUES:
         for m in re.finditer(pattern, t):
-            negated = bool(NEGATION.search(t[:m.start()]))
+            negated = bool(NEGATION.search(t[: m.start()]))
             out[idx[key]] += -w if negated else w
     return np.clip(out, -1.0, 1.0)
 
@@ -81,6 +103,7 @@ class OfflineSelector:
 
     def __init__(self, cfg: OfflineSelectorConfig, encoder=None):
         from ..embedding import default_encoder
+
         self.cfg = cfg
         self.encoder = encoder or default_encoder()
         self._keys = [m.key for m in MODES]
@@ -100,8 +123,9 @@ class OfflineSelector:
         score = sem + cues
         i = int(np.argmax(score))
         if sem[i] < self.cfg.min_similarity and cues[i] <= 0:
-            raise SelectorError("no_match", f'"{instruction[:80]}" fits no mode (best: {MODES[i].key}, '
-                                            f"similarity {sem[i]:.2f})")
+            raise SelectorError(
+                "no_match", f'"{instruction[:80]}" fits no mode (best: {MODES[i].key}, similarity {sem[i]:.2f})'
+            )
         return i, float(score[i])
 
     def select(self, image_jpeg: bytes | None, instruction: str, candidates: Candidates, prompt: str) -> Choice:
@@ -118,14 +142,26 @@ class OfflineSelector:
         else:
             idx = best
             status = "is not feasible now" if want not in available else "does not do it best now"
-            why = (f"asked for {key}, which {status}; the {MODES[idx].colour_name} {MODES[idx].key} path is the "
-                   f"feasible one that does it most")
-        return Choice(index=idx, reason=f"{why} (offline selector: text and geometry, no image read)",
-                      latency_s=time.monotonic() - t0, extra={"intended": key, "score": round(score, 3)})
+            why = (
+                f"asked for {key}, which {status}; the {MODES[idx].colour_name} {MODES[idx].key} path is the "
+                f"feasible one that does it most"
+            )
+        return Choice(
+            index=idx,
+            reason=f"{why} (offline selector: text and geometry, no image read)",
+            latency_s=time.monotonic() - t0,
+            extra={"intended": key, "score": round(score, 3)},
+        )
 
 
 def _adequate(key: str, feat: np.ndarray, want: int, best: int) -> bool:
     """The intended mode's own candidate is good enough when it is close to the best at what was asked."""
-    tolerance = {"left_hug": 0.15, "right_hug": 0.15, "high_fly": 0.2, "aggressive": 0.2, "safe_center": 0.1,
-                 "shortest": 0.15}[key]
+    tolerance = {
+        "left_hug": 0.15,
+        "right_hug": 0.15,
+        "high_fly": 0.2,
+        "aggressive": 0.2,
+        "safe_center": 0.1,
+        "shortest": 0.15,
+    }[key]
     return feat[want] >= feat[best] - tolerance

@@ -18,10 +18,14 @@ class OpenAISelector:
 
     def __init__(self, cfg: OpenAISelectorConfig, timeout_s: float):
         import openai
+
         key = cfg.api_key or os.environ.get("OPENAI_API_KEY")
         if not key:
-            raise SelectorError("config", "the openai selector needs a key: set OPENAI_API_KEY "
-                                          "(or VLMPPI_GROUNDING__OPENAI__API_KEY; any value for a local server)")
+            raise SelectorError(
+                "config",
+                "the openai selector needs a key: set OPENAI_API_KEY "
+                "(or VLMPPI_GROUNDING__OPENAI__API_KEY; any value for a local server)",
+            )
         self.cfg = cfg
         self._openai = openai
         # no silent retries: a failure is reported and the scheduler decides
@@ -36,12 +40,15 @@ class OpenAISelector:
             content.append({"type": "image_url", "image_url": {"url": url}})
         kwargs = {}
         if self.cfg.structured_output:
-            kwargs["response_format"] = {"type": "json_schema",
-                                         "json_schema": {"name": "mode_choice", "strict": True, "schema": ANSWER_SCHEMA}}
+            kwargs["response_format"] = {
+                "type": "json_schema",
+                "json_schema": {"name": "mode_choice", "strict": True, "schema": ANSWER_SCHEMA},
+            }
         t0 = time.monotonic()
         try:
-            r = self.client.chat.completions.create(model=self.cfg.model, messages=[{"role": "user", "content": content}],
-                                                    **kwargs)
+            r = self.client.chat.completions.create(
+                model=self.cfg.model, messages=[{"role": "user", "content": content}], **kwargs
+            )
         except oa.APITimeoutError as e:
             raise SelectorError("timeout", f"no answer within the timeout ({e})") from None
         except oa.APIConnectionError as e:
