@@ -7,7 +7,7 @@ import numpy as np
 
 from ..config import Settings
 from ..control.flight_controller import FlightController, yaw_of
-from ..vehicle.base import VehicleState
+from ..vehicle.base import VehicleState, VehicleStatus
 from ..world.scene import Scene
 from .quadrotor import DRONE_PREFIX, build_sim_model, mixing_matrix
 
@@ -72,6 +72,9 @@ class MujocoVehicle:
 
     def collided(self) -> bool:
         return self._collided
+
+    def status(self) -> VehicleStatus:
+        return VehicleStatus(kind="sim", armed=True, autopilot_mode="sim")
 
     def render_fpv(self) -> np.ndarray:
         """The FPV camera image (H, W, 3) uint8 at the current state; the renderer is made on first use."""

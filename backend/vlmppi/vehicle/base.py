@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -22,6 +22,25 @@ class VehicleState:
         return np.concatenate([self.p, self.v, [self.yaw]])
 
 
+@dataclass
+class VehicleStatus:
+    """What the operator sees of a vehicle besides its state: link, arming, autopilot, battery.
+
+    Fields a vehicle cannot know stay None (the sim has no link, no battery unless simulated)."""
+
+    kind: str  # "sim" | "mavlink" | "betaflight" | "betaflight-sitl"
+    armed: bool
+    autopilot_mode: str = ""  # as the autopilot names it: "OFFBOARD", "GUIDED", "ANGLE", ...
+    link_ok: bool = True
+    heartbeat_age_s: float | None = None  # since the last heartbeat (None: no link to watch)
+    message_rate_hz: float | None = None  # messages per second received over the link
+    odometry_age_s: float | None = None  # since the last state estimate arrived
+    battery_v: float | None = None
+    battery_pct: float | None = None
+    firmware: str = ""  # e.g. "Betaflight 4.6.0 (SITL)", "PX4 v1.15"
+    flags: list[str] = field(default_factory=list)  # the flight controller's arming-disable / failsafe flags
+
+
 class Vehicle(Protocol):
     def state(self) -> VehicleState: ...
 
@@ -32,3 +51,7 @@ class Vehicle(Protocol):
         """Let dt seconds of vehicle time pass (a sim steps physics; a real vehicle waits)."""
 
     def collided(self) -> bool: ...
+
+    def status(self) -> VehicleStatus: ...
+
+    def close(self) -> None: ...
