@@ -78,40 +78,66 @@ planning:
     # min gap for a candidate to count feasible
     feasible_clearance_m: 0.0
 modes:
+  # mode plug-ins (Python files) to load; `--mode-plugin FILE` adds one
+  plugins: []
   shortest:
+    # soft speed limit of J_nav
+    v_max_mps: 1.2
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
+    bias: [0.0, 0.0, 0.0, 0.0]
+    # J_coll also penalises gaps below eps_nom
+    nominal_margin: true
+    # weight of ||e_lat||^2, the distance from the start-goal line
     w_lat: 2.0
+    # reward of forward speed v . n_long
     alpha_fwd: 3.0
-    v_max_mps: 1.2
-    # mu_bias [ax_long, ax_lat, az, yaw_rate] in the mission frame
-    bias: [0.0, 0.0, 0.0, 0.0]
-    # J_coll also penalises gaps below eps_nom
-    nominal_margin: true
   safe_center:
-    w_cen: 0.5
-    w_clr: 8.0
-    d_max_m: 1.0
+    # soft speed limit of J_nav
     v_max_mps: 1.0
-    # mu_bias [ax_long, ax_lat, az, yaw_rate] in the mission frame
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
     bias: [0.0, 0.0, 0.0, 0.0]
     # J_coll also penalises gaps below eps_nom
     nominal_margin: true
+    # weight of ||e_lat||^2
+    w_cen: 0.5
+    # reward of the ESDF clearance min(d, d_max)
+    w_clr: 8.0
+    # clearance beyond which more earns nothing
+    d_max_m: 1.0
   left_hug:
-    w_trk: 6.0
-    w_barr: 40.0
-    delta_ref_m: 0.9
+    # soft speed limit of J_nav
     v_max_mps: 1.2
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
     bias: [0.0, 1.5, 0.0, 0.0]
     # J_coll also penalises gaps below eps_nom
     nominal_margin: true
-  right_hug:
+    # weight of (e_lat - s delta_ref)^2
     w_trk: 6.0
+    # one-sided barrier against the other side of the axis
     w_barr: 40.0
+    # lateral offset to keep from the mission axis
     delta_ref_m: 0.9
+  right_hug:
+    # soft speed limit of J_nav
     v_max_mps: 1.2
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
     bias: [0.0, -1.5, 0.0, 0.0]
     # J_coll also penalises gaps below eps_nom
     nominal_margin: true
+    # weight of (e_lat - s delta_ref)^2
+    w_trk: 6.0
+    # one-sided barrier against the other side of the axis
+    w_barr: 40.0
+    # lateral offset to keep from the mission axis
+    delta_ref_m: 0.9
   high_fly:
+    # soft speed limit of J_nav
+    v_max_mps: 1.2
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
+    bias: [0.0, 0.0, 1.0, 0.0]
+    # J_coll also penalises gaps below eps_nom
+    nominal_margin: true
+    # weight of (z - z_ref(t))^2
     w_z: 8.0
     # cruise altitude
     z_ref_m: 2.35
@@ -125,17 +151,19 @@ modes:
     alpha_decay: 0.95
     # eta(t) = eta_max * t / H
     eta_max: 1.5
-    v_max_mps: 1.2
-    bias: [0.0, 0.0, 1.0, 0.0]
-    # J_coll also penalises gaps below eps_nom
-    nominal_margin: true
   aggressive:
-    beta: 6.0
-    w_soft: 300.0
-    eps_loose_m: 0.06
+    # soft speed limit of J_nav
     v_max_mps: 2.0
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
     bias: [1.0, 0.0, 0.0, 0.0]
+    # J_coll also penalises gaps below eps_nom
     nominal_margin: false
+    # reward of the speed towards the goal
+    beta: 6.0
+    # weight of the loose margin (eps_loose - gap)_+^2
+    w_soft: 300.0
+    # the loose safety margin of the hull
+    eps_loose_m: 0.06
 control:
   kp_pos: 1.5
   ki_pos: 0.1

@@ -1,13 +1,22 @@
 """Dynamics against closed form; each guide cost's sign and minimum; the bias decay."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
 
+from vlmppi.modes import GuideContext
+from vlmppi.modes.aggressive import guide_cost_aggressive
+from vlmppi.modes.high_fly import altitude_reference, guide_cost_high_fly
+from vlmppi.modes.hug import guide_cost_hug
+from vlmppi.modes.safe_center import guide_cost_safe_center
+from vlmppi.modes.shortest import guide_cost_shortest
 from vlmppi.planning import costs
 from vlmppi.planning.dynamics import rollout
+
+CUSTOM_MODE = Path(__file__).resolve().parents[1] / "examples" / "custom_mode.py"
 
 
 def test_rollout_matches_constant_acceleration_closed_form():
@@ -69,14 +78,14 @@ def scalar(c):
 
 
 def test_shortest_minimum_on_axis_and_rewards_forward_speed():
-    c = lambda **k: scalar(costs.guide_cost_shortest(batch(**k), w_lat=2.0, alpha_fwd=3.0))  # noqa: E731
+    c = lambda **k: scalar(guide_cost_shortest(batch(**k), w_lat=2.0, alpha_fwd=3.0))  # noqa: E731
     assert c(e_lat=0.0) < c(e_lat=0.5) and c(e_lat=0.0) < c(e_lat=-0.5)
     assert c(e_lat=0.5) == pytest.approx(c(e_lat=-0.5))
     assert c(v=(1.0, 0, 0)) < c(v=(0.0, 0, 0)) < c(v=(-1.0, 0, 0))
 
 
 def test_safe_center_rewards_clearance_up_to_its_saturation():
-    c = lambda **k: scalar(costs.guide_cost_safe_center(batch(**k), w_cen=0.5, w_clr=8.0, d_max_m=1.0))  # noqa
+    c = lambda **k: scalar(guide_cost_safe_center(batch(**k), w_cen=0.5, w_clr=8.0, d_max_m=1.0))  # noqa
     assert c(d=0.3) > c(d=0.6) > c(d=1.0)
     assert c(d=1.0) == pytest.approx(c(d=2.0))  # saturated
     assert c(e_lat=0.0) < c(e_lat=0.4)
@@ -84,7 +93,7 @@ def test_safe_center_rewards_clearance_up_to_its_saturation():
 
 @pytest.mark.parametrize("side", [1.0, -1.0])
 def test_hug_minimum_at_its_side_and_barrier_on_the_other(side):
-    c = lambda e: scalar(costs.guide_cost_hug(batch(e_lat=e), side, w_trk=6.0, w_barr=40.0, delta_ref_m=0.9))  # noqa
+    c = lambda e: scalar(guide_cost_hug(batch(e_lat=e), side, w_trk=6.0, w_barr=40.0, delta_ref_m=0.9))  # noqa
     grid = np.linspace(-2, 2, 401)
     best = grid[int(np.argmin([c(e) for e in grid]))]
     assert best == pytest.approx(side * 0.9, abs=0.011)
@@ -95,13 +104,13 @@ def test_hug_minimum_at_its_side_and_barrier_on_the_other(side):
 
 def test_high_fly_tracks_z_ref_and_rewards_progress_early():
     r = batch(z=2.0)
-    z_ref = costs.high_fly_reference(1.0, 2.0, 1.0, torch.full((1, 4), 5.0), r.t, z_ramp_s=0.2, descend_radius_m=1.8)
+    z_ref = altitude_reference(1.0, 2.0, 1.0, torch.full((1, 4), 5.0), r.t, z_ramp_s=0.2, descend_radius_m=1.8)
     assert torch.allclose(z_ref[0, 1:], torch.tensor(2.0))  # reached the cruise altitude after the ramp
     assert z_ref[0, 0] == pytest.approx(1.5)  # halfway up the ramp at t = 0.1 of 0.2 s
-    near_goal = costs.high_fly_reference(2.0, 2.4, 1.0, torch.full((1, 4), 0.0), r.t, 0.1, 1.8)
+    near_goal = altitude_reference(2.0, 2.4, 1.0, torch.full((1, 4), 0.0), r.t, 0.1, 1.8)
     assert torch.allclose(near_goal, torch.tensor(1.0))  # back to the goal's altitude at the goal
     kw = dict(w_z=8.0, alpha0=3.0, alpha_decay=0.95, eta_max=1.5, horizon_s=0.4)
-    at = lambda z, v=(0, 0, 0): costs.guide_cost_high_fly(batch(z=z, v=v), torch.full((1, 4), 2.0), **kw)  # noqa
+    at = lambda z, v=(0, 0, 0): guide_cost_high_fly(batch(z=z, v=v), torch.full((1, 4), 2.0), **kw)  # noqa
     assert scalar(at(2.0)) < scalar(at(1.6)) and scalar(at(2.0)) < scalar(at(2.4))
     fwd = at(2.0, (1.0, 0, 0))[0]
     assert fwd[0] < 0  # early in the horizon forward speed pays (alpha large, eta small) ...
@@ -109,7 +118,7 @@ def test_high_fly_tracks_z_ref_and_rewards_progress_early():
 
 
 def test_aggressive_rewards_speed_to_goal_and_allows_a_loose_margin():
-    c = lambda **k: scalar(costs.guide_cost_aggressive(batch(**k), beta=6.0, w_soft=300.0, eps_loose_m=0.06))  # noqa
+    c = lambda **k: scalar(guide_cost_aggressive(batch(**k), beta=6.0, w_soft=300.0, eps_loose_m=0.06))  # noqa
     assert c(v=(2.0, 0, 0)) < c(v=(1.0, 0, 0)) < c(v=(0.0, 0, 0))
     assert c(gap=0.06) == pytest.approx(c(gap=0.5))  # nothing to pay beyond eps_loose
     assert c(gap=0.0) > c(gap=0.06)
@@ -170,10 +179,13 @@ def test_optimal_trajectory_path_matches_the_batched_one(settings, apartment, ap
     assert np.allclose(res.states[:, 0], x)
 
 
-@pytest.mark.parametrize("order", [[0, 1, 2, 3, 4, 5], [5, 3, 1, 4, 0, 2], [2], [4, 0]])
-def test_batched_guide_equals_each_modes_own_function(settings, order):
-    """guides.EnsembleGuide, all modes in one pass, against costs.guide_cost + guide_offset row by row."""
-    from vlmppi.modes import MODES
+@pytest.mark.parametrize(
+    "order", [[0, 1, 2, 3, 4, 5], [5, 3, 1, 4, 0, 2], [2], [4, 0], [0, 1, 2, 3, 4, 5, 6], [6, 4], [4, 6, 6]]
+)
+def test_batched_guide_equals_each_modes_own_function(settings, order, extra_mode=None):
+    """guides.EnsembleGuide, all modes in one pass, against each mode's guide_cost + guide_offset row by row;
+    index 6 is the example plug-in (low_fly), which shares high_fly's altitude term."""
+    from vlmppi.modes import MODES, registered
     from vlmppi.planning.guides import EnsembleGuide
 
     K, N, H, dt = len(order), 16, 32, 0.1
@@ -186,7 +198,6 @@ def test_batched_guide_equals_each_modes_own_function(settings, order):
     d = torch.rand(K, N, H, generator=g) * 1.5 - 0.2
     to_goal = torch.tensor(m.goal).view(3, 1, 1, 1) - p
     dist = (to_goal * to_goal).sum(0).sqrt()
-    dist_h = to_goal[0:2].pow(2).sum(0).sqrt()
     t = torch.arange(1, H + 1) * dt
     r = costs.RolloutBatch(
         p=p,
@@ -202,17 +213,55 @@ def test_batched_guide_equals_each_modes_own_function(settings, order):
         t=t,
         m=m,
     )
-    keys = [MODES[i].key for i in order]
-    params = [getattr(settings.modes, key) for key in keys]
-    z_now, z_goal = 1.2, m.goal[2]
-    expected = torch.stack(
-        [
-            costs.guide_cost(key, mc, r.row(k), z_now, z_goal, dist_h[k], H * dt)
-            + costs.guide_offset(key, mc, mc.v_max_mps, t)
-            for k, (key, mc) in enumerate(zip(keys, params))
-        ]
-    )
-    fused = EnsembleGuide(keys, params, [mc.v_max_mps for mc in params], t, H * dt, m)
-    assert torch.allclose(fused(r, z_now, z_goal, dist_h), expected, rtol=1e-5, atol=1e-4)
-    r.to_goal = to_goal  # the ensemble hands over goal - p; the same result
-    assert torch.allclose(fused(r, z_now, z_goal, dist_h), expected, rtol=1e-5, atol=1e-4)
+    ctx = GuideContext(t=t, horizon_s=H * dt, start=m.start, goal=m.goal, z_floor=0.1, z_now=1.2)
+    with registered(CUSTOM_MODE):
+        modes = [MODES[i] for i in order]
+        params = [settings.modes.params(mode.key) for mode in modes]
+        if order[-1] == 6:  # two low_fly rows side by side get different weights: the stacked path
+            params[-1] = params[-1].model_copy(update={"height_m": 0.9, "w_z": 3.0})
+        expected = torch.stack(
+            [
+                (mode.guide_cost(r.rows(slice(k, k + 1)), mc, ctx) + mode.guide_offset(mc, ctx))[0]
+                for k, (mode, mc) in enumerate(zip(modes, params))
+            ]
+        )
+        fused = EnsembleGuide(modes, params, ctx)
+        assert torch.allclose(fused(r, 1.2), expected, rtol=1e-5, atol=1e-4)
+        r.to_goal = to_goal  # the ensemble hands over goal - p; the same result
+        assert torch.allclose(fused(r, 1.2), expected, rtol=1e-5, atol=1e-4)
+
+
+class OnlyGuideCost:
+    """A mode that writes only guide_cost (no guide_terms): the batched pass runs it on its own row."""
+
+    from vlmppi.modes import Mode as _Mode
+
+    class Mode(_Mode):
+        key, name, colour, colour_name, description = "sideways", "Sideways", "#123456", "navy", "drifts"
+
+        def guide_cost(self, r, p, ctx):
+            return 2.0 * r.e_lat * r.e_lat - 0.5 * r.speed + ctx.z_now * r.d
+
+
+def test_a_mode_with_only_a_guide_cost_joins_the_batched_pass(settings):
+    from vlmppi.modes import MODES, ModeParams
+    from vlmppi.planning.guides import EnsembleGuide
+
+    K, N, H = 3, 8, 6
+    g = torch.Generator().manual_seed(5)
+    m = costs.MissionTensors(start=(0.0, 0.0, 1.0), goal=(5.0, 0.0, 1.0), n_long=(1.0, 0.0, 0.0), n_lat=(0.0, 1.0, 0.0))
+    p = torch.randn(3, K, N, H, generator=g) + 1.0
+    v = torch.randn(3, K, N, H, generator=g)
+    d = torch.rand(K, N, H, generator=g)
+    r = costs.RolloutBatch(
+        p=p, v=v, yaw=torch.zeros(K, N, H), d=d, gap=d - 0.16, e_lat=p[1], speed=v.norm(dim=0), v_long=v[0],
+        dist_goal=torch.full((K, N, H), 3.0), fade=torch.ones(K, N, H), t=torch.arange(1, H + 1) * 0.1, m=m,
+    )  # fmt: skip
+    ctx = GuideContext(t=r.t, horizon_s=H * 0.1, start=m.start, goal=m.goal, z_now=1.3)
+    own = OnlyGuideCost.Mode()
+    modes, params = [MODES[0], own, MODES[2]], [settings.modes.shortest, ModeParams(), settings.modes.left_hug]
+    J = EnsembleGuide(modes, params, ctx)(r, 1.3)
+    # row 1: 2 e_lat^2 - 0.5 |v| + z_now d, no offset (the default lift is 0)
+    assert torch.allclose(J[1], 2.0 * p[1, 1] ** 2 - 0.5 * r.speed[1] + 1.3 * d[1], atol=1e-5)
+    expected0 = modes[0].guide_cost(r.rows(slice(0, 1)), params[0], ctx)[0] + modes[0].guide_offset(params[0], ctx)
+    assert torch.allclose(J[0], expected0, atol=1e-4)

@@ -49,6 +49,8 @@ def results(tmp_path_factory):
             "--out",
             str(out),
             "--json",
+            "--mode-plugin",
+            str(ROOT / "examples" / "custom_mode.py"),  # a plug-in mode is evaluated like the paper's
         ],
         capture_output=True,
         text=True,
@@ -67,8 +69,8 @@ def rows(path):
 
 def test_every_file_is_written(results):
     out, summary = results
-    assert summary["modes"]["flights"] == 6 and summary["language"]["flights"] == 6
-    assert summary["modes"]["reached"] == 6 and summary["language"]["reached"] == 6
+    assert summary["modes"]["flights"] == 7 and summary["language"]["flights"] == 7
+    assert summary["modes"]["reached"] == 7 and summary["language"]["reached"] == 7
     assert summary["modes"]["collisions"] == summary["language"]["collisions"] == 0
     for name in (
         "report.md",
@@ -87,7 +89,7 @@ def test_every_file_is_written(results):
     for png in out.glob("*.png"):
         w, h = Image.open(png).size
         assert w > 600 and h > 300
-    assert len(list((out / "tracks").glob("*.csv"))) == 12
+    assert len(list((out / "tracks").glob("*.csv"))) == 14
     report = (out / "report.md").read_text()
     assert "paper" in report and "![Fig. 5](fig5_language.png)" in report
 
@@ -122,10 +124,13 @@ def test_table_columns(results):
     assert (
         [r["mode"] for r in m]
         == [r["mode"] for r in lang]
-        == ["shortest", "safe_center", "left_hug", "right_hug", "high_fly", "aggressive"]
+        == ["shortest", "safe_center", "left_hug", "right_hug", "high_fly", "aggressive", "low_fly"]
     )
     md = (out / "table_language.md").read_text()
     assert "paper: time" in md and "| Aggressive |" in md
+    low = [line for line in md.splitlines() if line.startswith("| Low Fly |")]
+    assert len(low) == 1 and low[0].endswith("| — | — | — | — | — |")  # the paper has no numbers for it
+    assert float([r for r in lang if r["mode"] == "low_fly"][0]["selected_intended"]) == 1.0
 
 
 def test_numbers_are_recomputed_from_the_raw_tracks(results):

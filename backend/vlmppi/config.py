@@ -12,10 +12,11 @@ from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
 from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict, YamlConfigSettingsSource
 
 from . import REPO_ROOT
+from .modes import BY_KEY, MODES, ModeParams, load_plugin
 
 Vec4 = tuple[float, float, float, float]
 
@@ -81,80 +82,56 @@ class NavConfig(BaseModel):
     )
 
 
-class ShortestParams(BaseModel):
-    w_lat: float = Field(2.0, ge=0, le=100)
-    alpha_fwd: float = Field(3.0, ge=0, le=100)
+class ModesConfigBase(BaseModel):
+    """modes.<key>: each registered mode's parameters (its file declares them, with ranges); modes.plugins:
+    plug-in files to load first, so that their sections validate too."""
 
+    model_config = ConfigDict(extra="allow")
 
-class SafeCenterParams(BaseModel):
-    w_cen: float = Field(0.5, ge=0, le=100)
-    w_clr: float = Field(8.0, ge=0, le=200)
-    d_max_m: float = Field(1.0, gt=0, le=5)
-
-
-class HugParams(BaseModel):
-    w_trk: float = Field(6.0, ge=0, le=100)
-    w_barr: float = Field(40.0, ge=0, le=500)
-    delta_ref_m: float = Field(0.9, ge=0, le=5)
-
-
-class HighFlyParams(BaseModel):
-    w_z: float = Field(8.0, ge=0, le=100)
-    z_ref_m: float = Field(2.35, gt=0, le=10, description="cruise altitude")
-    z_ramp_s: float = Field(1.5, gt=0, description="z_ref(t) reaches the cruise altitude this far into the horizon")
-    descend_radius_m: float = Field(
-        1.8, ge=0, description="horizontal distance to the goal where z_ref returns to the goal's altitude"
+    plugins: list[Path] = Field(
+        default_factory=list, description="mode plug-ins (Python files) to load; `--mode-plugin FILE` adds one"
     )
-    alpha0: float = Field(3.0, ge=0, le=100, description="forward reward at t=0")
-    alpha_decay: float = Field(0.95, gt=0, le=1, description="alpha(t) = alpha0 * alpha_decay^t")
-    eta_max: float = Field(1.5, ge=0, le=100, description="eta(t) = eta_max * t / H")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _load_plugins(cls, data):
+        if isinstance(data, dict):
+            for path in data.get("plugins") or []:
+                load_plugin(path)
+        return data
+
+    @model_validator(mode="after")
+    def _plugin_sections(self):
+        for key, value in list((self.model_extra or {}).items()):
+            mode = BY_KEY.get(key)
+            if mode is None:
+                raise ValueError(f"modes.{key}: no such mode (is its plug-in in modes.plugins or --mode-plugin?)")
+            if not isinstance(value, type(mode).Params):
+                self.__pydantic_extra__[key] = type(mode).Params.model_validate(value)
+        return self
+
+    def params(self, key: str) -> ModeParams:
+        """The parameters of mode ``key``; a plug-in registered after these settings were made gets its
+        defaults here (and keeps them, so live edits stick)."""
+        value = getattr(self, key, None)
+        if value is None:
+            mode = BY_KEY.get(key)
+            if mode is None:
+                raise KeyError(key)
+            value = type(mode).Params()
+            self.__pydantic_extra__[key] = value
+        return value
+
+    def set_params(self, key: str, value: ModeParams) -> None:
+        setattr(self, key, value)
 
 
-class AggressiveParams(BaseModel):
-    beta: float = Field(6.0, ge=0, le=100)
-    w_soft: float = Field(300.0, ge=0, le=5000)
-    eps_loose_m: float = Field(0.06, ge=0, le=1)
-
-
-class ModeCommon(BaseModel):
-    v_max_mps: float = Field(1.2, gt=0, le=5)
-    bias: Vec4 = Field((0.0, 0.0, 0.0, 0.0), description="mu_bias [ax_long, ax_lat, az, yaw_rate] in the mission frame")
-    nominal_margin: bool = Field(True, description="J_coll also penalises gaps below eps_nom")
-
-
-class ShortestMode(ModeCommon, ShortestParams):
-    pass
-
-
-class SafeCenterMode(ModeCommon, SafeCenterParams):
-    v_max_mps: float = 1.0
-
-
-class LeftHugMode(ModeCommon, HugParams):
-    bias: Vec4 = (0.0, 1.5, 0.0, 0.0)
-
-
-class RightHugMode(ModeCommon, HugParams):
-    bias: Vec4 = (0.0, -1.5, 0.0, 0.0)
-
-
-class HighFlyMode(ModeCommon, HighFlyParams):
-    bias: Vec4 = (0.0, 0.0, 1.0, 0.0)
-
-
-class AggressiveMode(ModeCommon, AggressiveParams):
-    v_max_mps: float = 2.0
-    nominal_margin: bool = False
-    bias: Vec4 = (1.0, 0.0, 0.0, 0.0)
-
-
-class ModesConfig(BaseModel):
-    shortest: ShortestMode = ShortestMode()
-    safe_center: SafeCenterMode = SafeCenterMode()
-    left_hug: LeftHugMode = LeftHugMode()
-    right_hug: RightHugMode = RightHugMode()
-    high_fly: HighFlyMode = HighFlyMode()
-    aggressive: AggressiveMode = AggressiveMode()
+# one section per registered mode (the paper's six, known when this module loads; plug-ins as extras)
+ModesConfig = create_model(
+    "ModesConfig",
+    __base__=ModesConfigBase,
+    **{m.key: (type(m).Params, Field(default_factory=type(m).Params)) for m in MODES},
+)
 
 
 class PlanningConfig(BaseModel):
@@ -268,7 +245,7 @@ class Settings(BaseSettings):
     vehicle: VehicleConfig = VehicleConfig()
     world: WorldConfig = WorldConfig()
     planning: PlanningConfig = PlanningConfig()
-    modes: ModesConfig = ModesConfig()
+    modes: ModesConfig = Field(default_factory=ModesConfig)
     control: ControlConfig = ControlConfig()
     mission: MissionConfig = MissionConfig()
     camera: CameraConfig = CameraConfig()
@@ -291,10 +268,6 @@ class Settings(BaseSettings):
         return tuple(sources)
 
 
-def load_settings(**overrides) -> Settings:
-    return Settings(**overrides)
-
-
 MACHINE_PATHS = frozenset({"world.cache_dir", "world.scenes_dir", "record.dir"})
 
 
@@ -303,18 +276,22 @@ def settings_yaml(settings: BaseModel, skip: frozenset[str] = frozenset(), prefi
     ``skip`` names dotted fields to leave out (paths that belong to one machine)."""
     lines = []
     pad = "  " * prefix.count(".")
-    for name, field in type(settings).model_fields.items():
+    fields = [(name, field.description) for name, field in type(settings).model_fields.items()]
+    fields += [(name, None) for name in settings.model_extra or {}]  # plug-in modes' sections
+    for name, description in fields:
         if prefix + name in skip:
             continue
         value = getattr(settings, name)
-        if field.description:
-            lines.append(f"{pad}# {field.description}")
+        if description:
+            lines.append(f"{pad}# {description}")
         if isinstance(value, BaseModel):
             lines.append(f"{pad}{name}:")
             lines.append(settings_yaml(value, skip, prefix + name + "."))
         else:
             if isinstance(value, Path):
                 value = str(value)
+            if isinstance(value, list):
+                value = [str(v) if isinstance(v, Path) else v for v in value]
             if isinstance(value, tuple):
                 value = list(value)
             dumped = yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()

@@ -158,6 +158,13 @@ def _pm(a, b, d=2):
     return f"{a:.{d}f} ± {b:.{d}f}"
 
 
+def _paper_cells(values, n: int) -> str:
+    """The paper's columns of a row: (mean, std) pairs and a last RMSE; dashes for a mode the paper lacks."""
+    if values is None:
+        return " | ".join(["—"] * n)
+    return " | ".join([_pm(*v) for v in values[:-1]] + [f"{values[-1]:.3f}"])
+
+
 def modes_markdown(rows: list[dict]) -> str:
     out = [
         "| mode | reached | path length [m] | avg speed [m/s] | lateral offset [m] | RMSE [m] "
@@ -165,12 +172,12 @@ def modes_markdown(rows: list[dict]) -> str:
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        pl, sp, lat, rm = PAPER_TABLE_I[r["mode"]]
+        paper = PAPER_TABLE_I.get(r["mode"])  # a plug-in mode has none
         out.append(
             f"| {BY_KEY[r['mode']].name} | {r['reached']}/{r['trials']} "
             f"| {_pm(r['path_length_m'], r['path_length_m_std'])} | {_pm(r['avg_speed_mps'], r['avg_speed_mps_std'])} "
             f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} "
-            f"| {r['rmse_m']:.3f} | {_pm(*pl)} | {_pm(*sp)} | {_pm(*lat)} | {rm:.3f} |"
+            f"| {r['rmse_m']:.3f} | " + _paper_cells(paper, 4) + " |"
         )
     return "\n".join(out)
 
@@ -183,12 +190,15 @@ def language_markdown(rows: list[dict]) -> str:
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        t, pl, la, _, lo, rm = PAPER_TABLE_II[r["mode"]]
+        paper = PAPER_TABLE_II.get(r["mode"])
+        if paper is not None:
+            paper = paper[:3] + paper[4:]  # the table shows no paper safety column
         out.append(
             f"| {BY_KEY[r['mode']].name} | {100 * r['selected_intended']:.0f} % | {100 * r['collision_free']:.0f} % "
             f"| {_pm(r['active_time_s'], r['active_time_s_std'])} | {_pm(r['path_length_m'], r['path_length_m_std'])} "
             f"| {_pm(r['latency_s'], r['latency_s_std'])} | {_pm(r['p5_clearance_m'], r['p5_clearance_m_std'])} "
-            f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} | {r['rmse_m']:.3f} "
-            f"| {_pm(*t)} | {_pm(*pl)} | {_pm(*la)} | {_pm(*lo)} | {rm:.3f} |"
+            f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} | {r['rmse_m']:.3f} | "
+            + _paper_cells(paper, 5)
+            + " |"
         )
     return "\n".join(out)

@@ -15,12 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from ..config import Settings
-from ..modes import MODES
+from ..modes import BY_KEY, MODES
 from ..world.scene import Scene
 
 log = logging.getLogger(__name__)
 
-# natural instructions per mode in the spirit of the paper's Table II; trial i uses the i-th (cycling)
+# natural instructions per mode in the spirit of the paper's Table II; trial i uses the i-th (cycling). A
+# plug-in mode brings its own (``Mode.instructions``). None of them is among the offline selector's phrases.
 LANGUAGE_INSTRUCTIONS: dict[str, list[str]] = {
     "shortest": [
         "fly to the goal efficiently",
@@ -117,6 +118,11 @@ def _record_folder(settings: Settings, scene: Scene, suite: str) -> Path | None:
     return folder
 
 
+def instructions_for(key: str) -> list[str]:
+    """The language suite's instructions for mode ``key``: the evaluation's own for the paper's modes."""
+    return list(LANGUAGE_INSTRUCTIONS.get(key) or BY_KEY[key].instructions)
+
+
 def run_trials(
     settings: Settings,
     scene: Scene,
@@ -130,11 +136,17 @@ def run_trials(
 
     world_for(scene, settings)  # build and cache the ESDF once, before the workers start
     modes = modes or [m.key for m in MODES]
+    if suite == "language":
+        missing = [k for k in modes if not instructions_for(k)]
+        if missing:
+            log.warning("no language instructions for %s (Mode.instructions): left out of the language suite", missing)
+        modes = [k for k in modes if instructions_for(k)]
     folder = _record_folder(settings, scene, suite)
     jobs = []
     for mode in modes:
         for i in range(trials):
-            instr = LANGUAGE_INSTRUCTIONS[mode][i % len(LANGUAGE_INSTRUCTIONS[mode])] if suite == "language" else None
+            texts = instructions_for(mode)
+            instr = texts[i % len(texts)] if suite == "language" else None
             record = False if folder is None else folder / f"{suite}-{mode}-{i}.mcap"
             jobs.append((suite, settings.model_dump_json(), scene, mode, i, instr, 1 if workers > 1 else 0, record))
     out: list[Trial] = []

@@ -4,15 +4,18 @@ from __future__ import annotations
 
 from ..modes import MODES
 
-ANSWER_SCHEMA = {
-    "type": "object",
-    "properties": {
-        "index": {"type": "integer", "minimum": 0, "maximum": len(MODES) - 1},
-        "reason": {"type": "string"},
-    },
-    "required": ["index", "reason"],
-    "additionalProperties": False,
-}
+
+def answer_schema() -> dict:
+    """The structured answer: an index among the registered modes and a reason."""
+    return {
+        "type": "object",
+        "properties": {
+            "index": {"type": "integer", "minimum": 0, "maximum": len(MODES) - 1},
+            "reason": {"type": "string"},
+        },
+        "required": ["index", "reason"],
+        "additionalProperties": False,
+    }
 
 
 def selection_prompt(instruction: str, available: list[int]) -> str:
@@ -32,6 +35,6 @@ def selection_prompt(instruction: str, available: list[int]) -> str:
         "",
         "Which mode index best follows the operator's instruction? Choose only among the available modes"
         f" ({', '.join(str(i) for i in available)}).",
-        'Answer with JSON only: {"index": <integer 0-5>, "reason": "<one short sentence>"}',
+        f'Answer with JSON only: {{"index": <integer 0-{len(MODES) - 1}>, "reason": "<one short sentence>"}}',
     ]
     return "\n".join(lines)

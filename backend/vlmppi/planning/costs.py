@@ -1,12 +1,12 @@
-"""Cost terms of the ensemble, one small function each, all batched over (..., N, H).
+"""Cost terms of the ensemble shared by every mode, one small function each, batched over (..., N, H),
+and ``RolloutBatch``: what every term, and every mode's guide cost, reads.
 
 J^(k) = J_nav + J_coll + lambda * phi(x) * J_guide^(k)   (paper eq. 5), plus the control effort of eq. 2.
-Each guide cost is written exactly as the paper's eq. 6-10; where the paper leaves a symbol to us
-(z_ref(t), alpha(t), eta(t)) the choice is documented here. phi(x) = clip(d_goal_h / r_slow, 0, 1) is
-ours: the behaviours shape the route, and all fade within r_slow of the goal so every mode can stop
-there (a hug mode would otherwise settle delta_ref beside the goal). A faded reward would act as a
-wall around the goal, so each guide is first lifted by a constant (``guide_offset``) to be >= 0 where
-the drone keeps its speed limit; constants change nothing else, MPPI's weights are shift-invariant.
+The guide costs of eq. 6-10 live with their modes (``vlmppi/modes/``). phi(x) = clip(d_goal_h / r_slow,
+0, 1) is ours: the behaviours shape the route, and all fade within r_slow of the goal so every mode can
+stop there (a hug mode would otherwise settle delta_ref beside the goal). A faded reward would act as a
+wall around the goal, so each guide is first lifted by a constant (``Mode.guide_offset``) to be >= 0
+where the drone keeps its speed limit; constants change nothing else, MPPI's weights are shift-invariant.
 
 Vectors come components first: p and v are (3, ..., H); everything else is (..., H).
 """
@@ -39,19 +39,21 @@ class RolloutBatch:
     e_axis_sq: torch.Tensor | None = None  # (..., H) squared distance from the start-goal line
     v_goal: torch.Tensor | None = None  # (..., H) v . g / |g|, g = goal - p
     to_goal: torch.Tensor | None = None  # (3, ..., H) g = goal - p, when the caller has it
+    dist_goal_h: torch.Tensor | None = None  # (..., H) horizontal distance to the goal
     m: MissionTensors | None = None
 
-    def row(self, k: int) -> RolloutRow:
-        """Mode row k of the batch; fields are sliced when read (views, no copies)."""
-        return RolloutRow(self, k)
+    def rows(self, rows: slice) -> RolloutRows:
+        """Mode rows ``rows`` of the batch (first dimension after the components); fields are sliced when
+        read (views, no copies)."""
+        return RolloutRows(self, rows)
 
 
-class RolloutRow:
-    """One mode's rows of a RolloutBatch, sliced lazily: a guide reads only the fields it needs."""
+class RolloutRows:
+    """Some mode rows of a RolloutBatch, sliced lazily: a guide reads only the fields it needs."""
 
     __slots__ = ("_batch", "_k", "__dict__")
 
-    def __init__(self, batch: RolloutBatch, k: int):
+    def __init__(self, batch: RolloutBatch, k: slice):
         self._batch, self._k = batch, k
 
     def __getattr__(self, name: str):
@@ -60,6 +62,13 @@ class RolloutRow:
             x = axis_deviation_sq(self.p, self.e_lat, self._batch.m)
         elif x is None and name == "v_goal":
             x = goal_speed(self.p, self.v, self.dist_goal, self._batch.m, self.to_goal)
+        elif x is None and name == "dist_goal_h":
+            g = self.to_goal
+            if g is None:
+                m = self._batch.m
+                x = torch.hypot(m.goal[0] - self.p[0], m.goal[1] - self.p[1])
+            else:
+                x = torch.hypot(g[0], g[1])
         elif x is None:
             pass
         elif name in ("p", "v", "to_goal"):
@@ -162,110 +171,3 @@ def control_cost(u: torch.Tensor, inv_sigma2: torch.Tensor, w_ctrl: float) -> to
     """1/2 u^T Sigma^-1 u per step (eq. 2), scaled by w_ctrl; u is (4, ..., H), inv_sigma2 (4, 1, ...)."""
     weights = (inv_sigma2 * (0.5 * w_ctrl)).reshape(1, 4)
     return torch.mm(weights, (u * u).reshape(4, -1)).view(u.shape[1:])  # the weighted sum over components
-
-
-# --- guide costs, eq. 6-10 -------------------------------------------------------------------------
-
-
-def guide_cost_shortest(r: RolloutBatch, w_lat: float, alpha_fwd: float) -> torch.Tensor:
-    """Eq. 6: w_lat ||e_lat||^2 - alpha_fwd (v . n_long)."""
-    return w_lat * r.e_axis_sq - alpha_fwd * r.v_long
-
-
-def guide_cost_safe_center(r: RolloutBatch, w_cen: float, w_clr: float, d_max_m: float) -> torch.Tensor:
-    """Eq. 7: w_cen ||e_lat||^2 - w_clr min(d(x), d_max)."""
-    return w_cen * r.e_axis_sq - w_clr * torch.clamp(r.d, max=d_max_m)
-
-
-def guide_cost_hug(r: RolloutBatch, side: float, w_trk: float, w_barr: float, delta_ref_m: float) -> torch.Tensor:
-    """Eq. 8: w_trk (e_lat - s_k delta_ref)^2 + w_barr max(0, -s_k e_lat)^2; s_k = +1 left, -1 right."""
-    err = r.e_lat - side * delta_ref_m
-    wrong = torch.clamp(-side * r.e_lat, min=0.0)
-    return w_trk * err * err + w_barr * wrong * wrong
-
-
-def high_fly_reference(
-    z_now: float,
-    z_cruise: float,
-    z_goal: float,
-    dist_goal_h: torch.Tensor,
-    t: torch.Tensor,
-    z_ramp_s: float,
-    descend_radius_m: float,
-) -> torch.Tensor:
-    """z_ref(t): from the current altitude towards the cruise altitude over z_ramp_s of the horizon;
-    the cruise altitude itself blends back to the goal's within descend_radius of the goal."""
-    if descend_radius_m > 0:
-        s = torch.clamp(dist_goal_h * (1.0 / descend_radius_m), 0.0, 1.0)
-        z_target = z_goal + (z_cruise - z_goal) * s
-    else:
-        z_target = torch.full_like(dist_goal_h, z_cruise)
-    ramp = torch.clamp(t * (1.0 / z_ramp_s), max=1.0)
-    return z_now + (z_target - z_now) * ramp
-
-
-def high_fly_weights(
-    t: torch.Tensor, alpha0: float, alpha_decay: float, eta_max: float, horizon_s: float
-) -> tuple[torch.Tensor, torch.Tensor]:
-    """alpha(t) and eta(t) of eq. 9 over the horizon's times t (H,)."""
-    return alpha0 * alpha_decay ** (t / t[0]), eta_max * t / horizon_s
-
-
-def guide_cost_high_fly(
-    r: RolloutBatch,
-    z_ref: torch.Tensor,
-    w_z: float,
-    alpha0: float,
-    alpha_decay: float,
-    eta_max: float,
-    horizon_s: float,
-) -> torch.Tensor:
-    """Eq. 9: w_z (z - z_ref(t))^2 - alpha(t) v_long + eta(t) ||v||.
-
-    alpha(t) = alpha0 * alpha_decay^(t/dt) decays over the horizon; eta(t) = eta_max * t / T grows.
-    """
-    alpha, eta = high_fly_weights(r.t, alpha0, alpha_decay, eta_max, horizon_s)
-    dz = r.p[2] - z_ref
-    return w_z * dz * dz - alpha * r.v_long + eta * r.speed
-
-
-def guide_cost(
-    key: str, params, r: RolloutBatch, z_now: float, z_goal: float, dist_goal_h: torch.Tensor, horizon_s: float
-) -> torch.Tensor:
-    """J_guide of mode ``key`` with its parameters on a batch of its own rows (eq. 6-10, before the lift
-    of ``guide_offset``); z_now is the drone's altitude, dist_goal_h the horizontal distance to the goal."""
-    if key == "shortest":
-        return guide_cost_shortest(r, params.w_lat, params.alpha_fwd)
-    if key == "safe_center":
-        return guide_cost_safe_center(r, params.w_cen, params.w_clr, params.d_max_m)
-    if key in ("left_hug", "right_hug"):
-        side = 1.0 if key == "left_hug" else -1.0
-        return guide_cost_hug(r, side, params.w_trk, params.w_barr, params.delta_ref_m)
-    if key == "high_fly":
-        z_ref = high_fly_reference(
-            z_now, params.z_ref_m, z_goal, dist_goal_h, r.t, params.z_ramp_s, params.descend_radius_m
-        )
-        return guide_cost_high_fly(r, z_ref, params.w_z, params.alpha0, params.alpha_decay, params.eta_max, horizon_s)
-    if key == "aggressive":
-        return guide_cost_aggressive(r, params.beta, params.w_soft, params.eps_loose_m)
-    raise KeyError(key)
-
-
-def guide_offset(key: str, params, v_max: float, t: torch.Tensor) -> torch.Tensor | float:
-    """The constant that lifts mode ``key``'s guide cost to >= 0 (for speeds up to v_max)."""
-    if key == "shortest":
-        return params.alpha_fwd * v_max
-    if key == "safe_center":
-        return params.w_clr * params.d_max_m
-    if key == "high_fly":
-        return params.alpha0 * params.alpha_decay ** (t / t[0]) * v_max
-    if key == "aggressive":
-        return params.beta * v_max
-    return 0.0
-
-
-def guide_cost_aggressive(r: RolloutBatch, beta: float, w_soft: float, eps_loose_m: float) -> torch.Tensor:
-    """Eq. 10: -beta (v . g)/||g|| + w_soft (eps_loose - d)_+^2, g the direction to the goal and d the
-    hull's clearance."""
-    short = torch.clamp(eps_loose_m - r.gap, min=0.0)
-    return -beta * r.v_goal + w_soft * short * short

@@ -16,7 +16,7 @@ import numpy as np
 import torch
 
 from ..config import ModesConfig, PlanningConfig
-from ..modes import MODES
+from ..modes import MODES, GuideContext
 from ..world.esdf import Esdf
 from ..world.scene import Mission
 from . import costs
@@ -83,7 +83,6 @@ class MppiEnsemble:
         lat0 = -float(n_lat @ np.asarray(mission.start, dtype=np.float64))
         self._lat0 = torch.tensor([[lat0]], dtype=f32, device=dev)
         self._n_long = torch.tensor(n_long[None], dtype=f32, device=dev)
-        self._z_goal = float(mission.goal[2])
         self.sigma = torch.tensor(cfg.sigma, dtype=f32, device=dev).view(4, 1, 1, 1)
         self.inv_sigma2 = 1.0 / self.sigma**2
         lim = [cfg.a_max_mps2] * 3 + [cfg.yaw_rate_max_rps]
@@ -101,7 +100,7 @@ class MppiEnsemble:
     # --- parameters --------------------------------------------------------------------------------
 
     def mode_cfg(self, index: int):
-        return getattr(self.modes_cfg, MODES[index].key)
+        return self.modes_cfg.params(MODES[index].key)
 
     def refresh_mode_params(self) -> None:
         """Re-read the per-mode settings (call after changing ``modes_cfg`` live)."""
@@ -121,9 +120,14 @@ class MppiEnsemble:
             bias_w.append([a[0], a[1], a[2], br])
         decay = self.cfg.bias_gamma ** torch.arange(self.H, dtype=f32, device=dev)
         self.bias = torch.tensor(bias_w, dtype=f32, device=dev).T[:, :, None] * decay  # (4, K, H)
-        self.guide = EnsembleGuide(
-            [MODES[i].key for i in self.modes], mcs, [mc.v_max_mps for mc in mcs], self.t, self.H * self.dt, self.m
+        ctx = GuideContext(
+            t=self.t,
+            horizon_s=self.H * self.dt,
+            start=self.m.start,
+            goal=self.m.goal,
+            z_floor=self.esdf.ground_below(self.mission.start),
         )
+        self.guide = EnsembleGuide([MODES[i] for i in self.modes], mcs, ctx)
 
     # --- one iteration -----------------------------------------------------------------------------
 
@@ -169,6 +173,7 @@ class MppiEnsemble:
             fade=(dist_h * (1.0 / nav.slow_radius_m)).clamp_(max=1.0),
             t=self.t,
             to_goal=g,
+            dist_goal_h=dist_h,
             m=self.m,
         )
         J = costs.nav_cost(
@@ -177,7 +182,7 @@ class MppiEnsemble:
         hit = costs.collisions(d, self._d0, steps, self.radius)
         J += costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, self.w_margin)
         J += costs.control_cost(u, self.inv_sigma2, nav.w_ctrl)
-        J.addcmul_(r.fade, self.guide(r, z_now, self._z_goal, dist_h), value=self.cfg.guide_weight)
+        J.addcmul_(r.fade, self.guide(r, z_now), value=self.cfg.guide_weight)
         return J.sum(-1)
 
     def _optimal(self, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -365,7 +365,7 @@ class MissionService(FrameSource):
 
     def patch_mode(self, key: str, enabled: bool | None, params: dict | None) -> dict:
         mode = resolve_mode(key)
-        current = getattr(self.settings.modes, mode.key)
+        current = self.settings.modes.params(mode.key)
 
         def check():
             if not params:
@@ -387,7 +387,7 @@ class MissionService(FrameSource):
                 loop.enabled[mode.index] = bool(enabled)
                 loop.grounding.request_query()
             if new is not None:
-                setattr(self.settings.modes, mode.key, new)
+                self.settings.modes.set_params(mode.key, new)
                 loop.planner.refresh_mode_params()
                 loop.query_planner.refresh_mode_params()
             return self.mode_info(mode.index)

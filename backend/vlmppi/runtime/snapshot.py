@@ -19,7 +19,7 @@ def decision_out(d: dict | None) -> dict | None:
 def mode_out(settings, index: int, enabled: bool) -> dict:
     """One entry of /api/modes: the catalog's fields, whether it is on the menu, its guide parameters."""
     m = MODES[index]
-    params = getattr(settings.modes, m.key).model_dump()
+    params = settings.modes.params(m.key).model_dump()
     return {
         "index": m.index,
         "key": m.key,

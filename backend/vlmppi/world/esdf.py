@@ -114,6 +114,17 @@ class Esdf:
         c = c[0] * (1 - fy) + c[1] * fy
         return float(c[0] * (1 - fz) + c[1] * fz)
 
+    def ground_below(self, p, tol_m: float = 0.01) -> float:
+        """Height of the first surface straight below p (the floor under the drone, or a table top): sphere
+        tracing down the distance field; the grid's bottom when nothing is below."""
+        q = np.array(p, dtype=np.float64)
+        while q[2] > self.lo[2]:
+            d = self.distance_at(q)
+            if d <= tol_m:
+                return float(q[2])
+            q[2] -= d  # nothing is closer than d, so nothing lies within d below either
+        return float(self.lo[2])
+
     def query_planar_np(self, p: np.ndarray) -> np.ndarray:
         """The trilinear lookup in numpy for points given components first, p (3, ...): for small
         batches, where a torch call's fixed overhead outweighs the work."""

@@ -17,32 +17,6 @@ from ...config import OfflineSelectorConfig
 from ...modes import MODES
 from .base import Candidates, Choice, SelectorError
 
-# a few ways to say each mode's intent; the evaluation paraphrases (benchmarks/paraphrases.yaml) are others
-INTENTS: dict[str, list[str]] = {
-    "shortest": [
-        "fly to the goal efficiently",
-        "take the shortest path",
-        "go straight to the goal",
-        "the most direct route",
-        "just get there normally",
-    ],
-    "safe_center": [
-        "fly safely and keep away from obstacles",
-        "stay in the middle of the free space",
-        "keep a safe distance from everything",
-        "be careful, maximum clearance",
-    ],
-    "left_hug": ["fly along the left wall", "keep to the left side", "stay on the left"],
-    "right_hug": ["fly along the right wall", "keep to the right side", "stay on the right"],
-    "high_fly": [
-        "fly higher to avoid obstacles",
-        "go over the obstacles",
-        "climb and fly high",
-        "gain altitude, fly near the ceiling",
-    ],
-    "aggressive": ["go as fast as you can", "fly fast, hurry", "maximum speed, be quick", "race to the goal"],
-}
-
 # cue words: (pattern, mode, weight); direction words decide the hug modes
 CUES: list[tuple[str, str, float]] = [
     (r"\bleft\b|\bport\b", "left_hug", 0.6),
@@ -107,7 +81,8 @@ class OfflineSelector:
         self.cfg = cfg
         self.encoder = encoder or default_encoder()
         self._keys = [m.key for m in MODES]
-        phrases = [(k, s) for k in self._keys for s in INTENTS[k]]
+        # each mode's own phrases (its file); the evaluation paraphrases (benchmarks/paraphrases.yaml) are others
+        phrases = [(m.key, s) for m in MODES for s in m.phrases]
         self._owner = np.array([self._keys.index(k) for k, _ in phrases])
         self._protos = self.encoder.encode([s for _, s in phrases]).numpy()
 
@@ -115,7 +90,7 @@ class OfflineSelector:
         """(semantic similarity per mode, cue evidence per mode)."""
         e = self.encoder.encode([instruction]).numpy()[0]
         sims = self._protos @ e
-        sem = np.array([sims[self._owner == i].max() for i in range(len(MODES))])
+        sem = np.array([sims[self._owner == i].max() if (self._owner == i).any() else -1.0 for i in range(len(MODES))])
         return sem, cue_scores(instruction)
 
     def intended_mode(self, instruction: str) -> tuple[int, float]:
@@ -135,7 +110,10 @@ class OfflineSelector:
         available = candidates.available
         if not available:
             raise SelectorError("infeasible", "no candidate is feasible now")
-        feat = geometry_features(candidates)[key]
+        feat = geometry_features(candidates).get(key)
+        if feat is None:  # a plug-in mode: no geometry to check, its own candidate or the feasible one nearest in words
+            sem, cues = self.intent_scores(instruction)
+            feat = sem + cues
         best = max(available, key=lambda k: feat[k])
         if want in available and _adequate(key, feat, want, best):
             idx, why = want, f"the {MODES[want].colour_name} {key} path matches the instruction"
@@ -163,5 +141,5 @@ def _adequate(key: str, feat: np.ndarray, want: int, best: int) -> bool:
         "aggressive": 0.2,
         "safe_center": 0.1,
         "shortest": 0.15,
-    }[key]
+    }.get(key, float("inf"))
     return feat[want] >= feat[best] - tolerance

@@ -8,7 +8,7 @@ import os
 import time
 
 from ...config import OpenAISelectorConfig
-from ..prompt import ANSWER_SCHEMA
+from ..prompt import answer_schema
 from .base import Candidates, Choice, SelectorError, parse_choice
 
 
@@ -42,7 +42,7 @@ class OpenAISelector:
         if self.cfg.structured_output:
             kwargs["response_format"] = {
                 "type": "json_schema",
-                "json_schema": {"name": "mode_choice", "strict": True, "schema": ANSWER_SCHEMA},
+                "json_schema": {"name": "mode_choice", "strict": True, "schema": answer_schema()},
             }
         t0 = time.monotonic()
         try:

@@ -1,0 +1,334 @@
+"""Every message of vlmppi, declared once: the mission loop builds them, the API and the WebSocket send
+them, the flight record writes them (its JSON schemas are these models'), and shared/api.schema.json
+(``vlmppi schema``) gives them to the page and to other clients.
+
+Adding a field is a change here and where its value is measured: a telemetry field goes in
+``FlightTelemetry`` (the console's ``Telemetry`` and the record's ``/telemetry`` inherit it) and is filled
+in ``MissionLoop.telemetry``. Give it a default (``None`` or an optional sub-model, e.g.
+``vehicle: VehicleTelemetry | None = None``) so records written before it still replay. Then regenerate
+the schema: ``vlmppi schema --out shared/api.schema.json`` (a test fails when it is stale).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+Vec3 = tuple[float, float, float]
+FlightState = Literal["idle", "waiting", "flying", "holding", "landing", "landed", "goal", "collision", "timeout"]
+ModeSource = Literal["selector", "lock", "initial", "fixed"]
+SelectorHealth = Literal["idle", "querying", "ok", "failing", "holding"]
+ParamValue = float | bool | list[float]
+
+
+# --- what the mission loop knows each PID tick --------------------------------------------------------
+
+
+class SelectorTelemetry(BaseModel):
+    status: SelectorHealth
+    latency_estimate_s: float = Field(description="the latency L the next query is planned for")
+    failures_in_row: int
+
+
+class FlightTelemetry(BaseModel):
+    """One instant of a flight as the mission loop knows it (PID rate): the record's /telemetry and the
+    core of the console's Telemetry."""
+
+    t: float = Field(description="mission (sim) time, seconds")
+    flight_state: FlightState
+    hold_reason: str = ""
+    mode: str = Field(description="the key of the mode being flown")
+    mode_index: int
+    mode_source: ModeSource
+    position: Vec3
+    velocity: Vec3
+    yaw: float
+    speed_mps: float
+    altitude_m: float
+    clearance_m: float = Field(description="ESDF distance minus the drone's radius")
+    instruction: str | None = None
+    planner_ms: float = Field(0.0, description="compute time of the last MPPI step")
+    selector: SelectorTelemetry | None = Field(None, description="absent when the flight has no selector (fly --mode)")
+
+
+# --- the selector's queries and answers -------------------------------------------------------------------
+
+
+class Decision(BaseModel):
+    """One selector query and what came of it: the decision log (/api/decisions, /selector/answer)."""
+
+    t_query: float
+    instruction: str
+    selector: str
+    outcome: str = Field(
+        "pending",
+        description="pending, ok, or the failure's cause: timeout, http, connection, unparseable, "
+        "out_of_range, infeasible, no_match, error",
+    )
+    index: int | None = None
+    key: str | None = None
+    reason: str = ""
+    latency_s: float | None = None
+    t_applied: float | None = Field(None, description="when the answer took effect (t_query + latency)")
+    predicted_state: list[float] = Field(default_factory=list, description="[p, v, yaw] the candidates start from")
+    available: list[int] = Field(default_factory=list, description="mode indices offered (feasible and enabled)")
+
+
+class SelectorQuery(BaseModel):
+    """A query as it was sent (/selector/query)."""
+
+    t_query: float
+    instruction: str
+    selector: str
+    prompt: str
+    available: list[int]
+    predicted_state: list[float]
+    image_sent: bool
+    image_bytes: int
+
+
+# --- candidates and plans ---------------------------------------------------------------------------------
+
+
+class Candidate(BaseModel):
+    index: int
+    key: str
+    colour: str
+    feasible: bool
+    enabled: bool
+    points: list[Vec3] = Field(description="world waypoints of the mode's optimal trajectory")
+
+
+class Plan(BaseModel):
+    """One MPPI step of every mode (/plan): the optimal trajectories and their checks."""
+
+    t: float
+    modes: list[int] = Field(description="mode index of each row")
+    feasible: list[bool]
+    enabled: list[bool] = Field(description="on the selector's menu, by mode index")
+    min_gap: list[float] = Field(description="smallest hull clearance along each trajectory, metres")
+    selected: int = Field(description="the mode index being flown")
+    compute_ms: float
+    points: list[list[Vec3]] = Field(description="each row's states' positions, H+1 of them")
+
+
+# --- operator commands and events ------------------------------------------------------------------------
+
+
+class OperatorCommand(BaseModel):
+    """Every operator command and its result, refused ones too (/operator/command)."""
+
+    t: float
+    command: str = Field(description="start, hold, resume, land, reset, instruction, lock, auto, patch_mode")
+    args: dict = Field(default_factory=dict)
+    ok: bool
+    message: str = ""
+
+
+class Event(BaseModel):
+    """A line of the flight's story (/log): mode switches, holds, selector failures, commands, the outcome."""
+
+    t: float
+    level: Literal["info", "warning"] = "info"
+    text: str
+
+
+# --- scenes and modes --------------------------------------------------------------------------------------
+
+
+class SceneInfo(BaseModel):
+    name: str
+    start: Vec3
+    goal: Vec3
+    notes: str = ""
+
+
+class GeomInfo(BaseModel):
+    type: int = Field(description="mujoco.mjtGeom")
+    name: str = ""
+    size: list[float]
+    pos: list[float]
+    mat: list[float] = Field(description="3x3 world <- geom, row-major")
+    vertices: list[list[float]] | None = Field(None, description="a mesh's vertices in the geom frame")
+
+
+class SceneRecord(SceneInfo):
+    """The scene as a record keeps it (/scene/info): what replay rebuilds the world from."""
+
+    path: str = ""
+    bounds: list[list[float]]
+    geoms: list[GeomInfo]
+    camera: dict = Field(description="the camera settings (camera.* of the config)")
+    t0_ns: int = Field(0, description="wall time of the flight's t = 0, ns since the epoch")
+
+
+class ModeInfo(BaseModel):
+    index: int
+    key: str
+    name: str
+    colour: str
+    colour_name: str = ""
+    description: str
+    enabled: bool
+    params: dict[str, ParamValue]
+    params_schema: dict = Field(default_factory=dict, description="JSON schema of params: ranges and descriptions")
+
+
+# --- the console -------------------------------------------------------------------------------------------
+
+
+class SelectorStatus(SelectorTelemetry):
+    name: str
+    reads_image: bool
+    last_decision: Decision | None
+
+
+class ReplayState(BaseModel):
+    """Where a replay is on its record's timeline (vlmppi replay)."""
+
+    file: str
+    duration_s: float
+    t: float = Field(description="the record time shown, seconds")
+    playing: bool
+    speed: float = Field(description="replay speed x real time")
+    complete: bool = Field(description="false for a record cut short (the process was killed)")
+
+
+class Telemetry(FlightTelemetry):
+    """One snapshot of the mission: what /api/state returns and /ws/telemetry streams."""
+
+    seq: int
+    scene: str
+    selector: SelectorStatus
+    candidates: list[Candidate]
+    start: Vec3
+    goal: Vec3
+    fpv_frame: int = Field(description="id of the latest FPV frame, 0 when none was rendered")
+    replay: ReplayState | None = Field(None, description="present when the console replays a record")
+
+
+class Health(BaseModel):
+    status: Literal["ok"] = "ok"
+    version: str
+    scene: str
+    selector: str
+    flight_state: FlightState
+    time_scale: float
+    control_requires_token: bool
+    replay: bool = Field(False, description="the console replays a recorded flight; control calls are refused")
+    record: str | None = Field(None, description="the MCAP file the current flight is recorded to")
+
+
+class ConsoleConfig(BaseModel):
+    """What the page needs to know about the server it talks to."""
+
+    viser_url: str | None
+    control_requires_token: bool
+    replay: bool
+
+
+class StartRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    scene: str | None = Field(None, max_length=300, description="a bundled scene name; default: the current one")
+    start: Vec3 | None = None
+    goal: Vec3 | None = None
+
+
+class CommandRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    text: str = Field(max_length=2000, description="a new instruction for the selector")
+
+
+class ModeRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    mode: str | int | None = Field(description="a mode key or index to lock, or null for automatic selection")
+
+
+class ModePatch(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    enabled: bool | None = None
+    params: dict[str, ParamValue] | None = Field(
+        None, description="guide parameters of the mode, validated against their ranges (e.g. delta_ref_m)"
+    )
+
+
+class ReplayControl(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    action: Literal["play", "pause", "seek"]
+    t: float | None = Field(None, ge=0, description="seek: the record time to show, seconds")
+    speed: float | None = Field(None, gt=0, le=64, description="replay speed x real time")
+
+
+class Ack(BaseModel):
+    ok: bool = True
+    message: str = ""
+    flight_state: FlightState | None = None
+
+
+class ErrorOut(BaseModel):
+    detail: str
+    errors: list[dict] = []
+
+
+MESSAGES: dict[str, type[BaseModel]] = {
+    m.__name__: m
+    for m in (
+        Telemetry,
+        FlightTelemetry,
+        Decision,
+        SelectorQuery,
+        Plan,
+        OperatorCommand,
+        Event,
+        Health,
+        ConsoleConfig,
+        ModeInfo,
+        SceneInfo,
+        SceneRecord,
+        StartRequest,
+        CommandRequest,
+        ModeRequest,
+        ModePatch,
+        Ack,
+        ErrorOut,
+        ReplayState,
+        ReplayControl,
+    )
+}
+
+
+def api_schema() -> dict:
+    """JSON schema of every message, for the frontend and other clients (shared/api.schema.json)."""
+    from pydantic.json_schema import models_json_schema
+
+    _, top = models_json_schema(
+        [(m, "validation") for m in MESSAGES.values()], title="vlmppi messages", ref_template="#/$defs/{model}"
+    )
+    return top
+
+
+def api_schema_text() -> str:
+    return json.dumps(api_schema(), indent=2, sort_keys=True) + "\n"
+
+
+def standalone_schema(model: type[BaseModel]) -> dict:
+    """The model's JSON schema with every $ref replaced by its definition: one self-contained document
+    for a record's channel (readers need not resolve references)."""
+    schema = model.model_json_schema()
+    defs = schema.pop("$defs", {})
+
+    def inline(node):
+        if isinstance(node, dict):
+            ref = node.get("$ref")
+            if ref is not None:
+                rest = {k: v for k, v in node.items() if k != "$ref"}
+                return {**inline(copy.deepcopy(defs[ref.rsplit("/", 1)[-1]])), **rest}
+            return {k: inline(v) for k, v in node.items()}
+        if isinstance(node, list):
+            return [inline(v) for v in node]
+        return node
+
+    return inline(schema)
