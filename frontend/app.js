@@ -1,4 +1,7 @@
 // vlmppi operator console: telemetry over WebSocket, FPV as MJPEG, control over REST.
+// Messages are those of shared/api.schema.json; tests/test_messages.py checks every field read here against
+// it, by these names: s, last: Telemetry; sel: SelectorStatus; m, mode: ModeInfo; c: Candidate;
+// d: Decision; rp: ReplayState; cfg: ConsoleConfig; data: Ack or ErrorOut.
 "use strict";
 const $ = (id) => document.getElementById(id);
 let modes = [];
@@ -9,9 +12,9 @@ let token = localStorage.getItem("vlmppi-token") || "";
 const history = JSON.parse(localStorage.getItem("vlmppi-history") || "[]");
 
 function say(text, ok = false) {
-  const m = $("message");
-  m.textContent = text;
-  m.className = "message" + (ok ? " ok" : "");
+  const el = $("message");
+  el.textContent = text;
+  el.className = "message" + (ok ? " ok" : "");
 }
 
 async function control(method, path, body) {
@@ -119,7 +122,7 @@ function enterReplay(file) {
     speed: Number($("replay-speed").value) });
 }
 
-function timeText(t, d) { return `${t.toFixed(1)} / ${d.toFixed(1)} s`; }
+function timeText(t, duration) { return `${t.toFixed(1)} / ${duration.toFixed(1)} s`; }
 
 async function replayControl(body) {
   let r;

@@ -237,7 +237,7 @@ def vanish_mid_frame(port: int, request: bytes) -> None:
 
 
 def test_schema_in_shared_is_fresh():
-    from vlmppi.server.models import api_schema_text
+    from vlmppi.messages import api_schema_text
 
     assert (ROOT / "shared" / "api.schema.json").read_text() == api_schema_text(), (
         "regenerate: vlmppi schema --out shared/api.schema.json"

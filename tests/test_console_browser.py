@@ -139,3 +139,31 @@ def test_a_replay_in_chromium(tmp_path):
         expect(page.locator("#replay-time")).to_contain_text("2.0 /")
         page.screenshot(path=str(OUT / "replay.png"), full_page=True)
         browser.close()
+
+
+def test_a_plugin_mode_on_the_page(tmp_path):
+    """`vlmppi serve --mode-plugin examples/custom_mode.py`: seven modes in /api/modes, seven buttons on the
+    page (the plug-in's in its colour), and its button locks it."""
+    import httpx
+    from playwright.sync_api import expect, sync_playwright
+
+    plugin = str(ROOT / "examples" / "custom_mode.py")
+    with ConsoleServer("--time-scale", "0.5", "--mode-plugin", plugin) as server, sync_playwright() as p:
+        modes = httpx.get(server.url + "/api/modes").json()
+        assert [m["key"] for m in modes][-1] == "low_fly" and len(modes) == 7
+        low = modes[-1]
+        assert low["index"] == 6 and low["colour"] == "#ff9900" and low["params"]["height_m"] == 0.6
+        assert low["params_schema"]["properties"]["height_m"]["exclusiveMinimum"] == 0.2
+        assert len(server.state()["candidates"]) == 7
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        page = browser.new_page(viewport={"width": 1600, "height": 1000})
+        page.goto(server.url + "/")
+        expect(page.locator("#connection")).to_have_attribute("data-connected", "true", timeout=15000)
+        expect(page.locator(".mode-btn")).to_have_count(7)
+        button = page.locator('.mode-btn[data-mode="low_fly"]')
+        expect(button).to_contain_text("6 · Low Fly")
+        assert "rgb(255, 153, 0)" in button.evaluate("b => getComputedStyle(b).borderLeftColor")
+        button.click()
+        expect(page.locator("#mode")).to_have_attribute("data-mode", "low_fly", timeout=10000)
+        assert server.state()["mode_source"] == "lock"
+        browser.close()

@@ -257,9 +257,9 @@ def test_a_failing_selector_holds_and_the_record_says_why(tmp_path):
 
 
 def test_replay_service_timeline(recorded):
+    from vlmppi.messages import Telemetry
     from vlmppi.runtime.replay import ReplayService
     from vlmppi.runtime.service import CommandError
-    from vlmppi.server.models import Telemetry
 
     flight, path = recorded
     rs = ReplayService(Settings(), path)
@@ -267,14 +267,16 @@ def test_replay_service_timeline(recorded):
     Telemetry.model_validate(rs.snapshot())
     st = rs.replay_control("seek", t=6.0)
     snap = rs.snapshot()
-    assert st["t"] == 6.0 and snap["t"] == pytest.approx(6.0, abs=0.02)
+    assert st.t == 6.0 and snap.t == pytest.approx(6.0, abs=0.02)
     i = int(round(6.0 / 0.02))
-    assert snap["position"] == pytest.approx(list(flight.result.track[i].p), abs=1e-3)
-    assert len(snap["candidates"]) == 6 and snap["replay"]["t"] == 6.0
+    assert snap.position == pytest.approx(tuple(flight.result.track[i].p), abs=1e-3)
+    assert len(snap.candidates) == 6 and snap.replay.t == 6.0
+    seq, text = rs.snapshot_json()  # what the WebSocket sends: the same snapshot, serialised
+    assert seq == snap.seq and Telemetry.model_validate_json(text) == snap
     # the decisions known at t: those queried before it, with answers only once applied
     ds = rs.decisions()
-    assert ds and all(d["t_query"] <= 6.0 for d in ds)
-    assert all(d["outcome"] == "ok" for d in ds if d["t_applied"] is not None)
+    assert ds and all(d.t_query <= 6.0 for d in ds)
+    assert all(d.outcome == "ok" for d in ds if d.t_applied is not None)
     assert len(rs.trail()) == i + 1
     with pytest.raises(ValueError, match="outside the record"):
         rs.replay_control("seek", t=rs.duration_s + 1)
@@ -286,11 +288,11 @@ def test_replay_service_timeline(recorded):
     rs.replay_control("seek", t=1.0)
     rs.replay_control("play", speed=8.0)
     time.sleep(0.5)
-    assert rs.snapshot()["t"] > 2.0 and rs.snapshot()["replay"]["playing"]
+    assert rs.snapshot().t > 2.0 and rs.snapshot().replay.playing
     rs.replay_control("pause")
-    t_paused = rs.snapshot()["t"]
+    t_paused = rs.snapshot().t
     time.sleep(0.3)
-    assert rs.snapshot()["t"] == t_paused
+    assert rs.snapshot().t == t_paused
     rs.stop()
 
 

@@ -234,7 +234,7 @@ def cmd_replay(args) -> int:
 
 
 def cmd_schema(args) -> int:
-    from .server.models import api_schema_text
+    from .messages import api_schema_text
 
     text = api_schema_text()
     if args.out:

@@ -7,8 +7,8 @@ import statistics
 
 from ..config import Settings
 from ..modes import MODES
+from ..runtime.metrics import intra_mode_rmse
 from ..world.scene import Scene
-from .metrics import intra_mode_rmse
 from .trials import run_trials
 
 COLUMNS = (

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from ..modes import BY_KEY, MODES
+from ..runtime.metrics import active_time, clearances, intra_mode_rmse, lateral_offsets, path_length
 from ..world.esdf import Esdf
 from ..world.scene import Scene
-from .metrics import active_time, clearances, intra_mode_rmse, lateral_offsets, path_length
 from .trials import Trial
 
 # the paper's own values (mean, std), labelled as the paper's wherever they are shown

@@ -13,11 +13,12 @@ from __future__ import annotations
 import threading
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..config import GroundingConfig
+from ..messages import Decision
 from ..modes import MODES
 from .camera import PinholeCamera
 from .overlay import encode_jpeg, fpv_overlay
@@ -36,28 +37,6 @@ def check_instruction(text: str, max_chars: int) -> str:
     if len(text) > max_chars:
         raise InstructionError(f"the instruction has {len(text)} characters; the limit is {max_chars}")
     return text
-
-
-@dataclass
-class Decision:
-    """One selector query and what came of it (the decision log)."""
-
-    t_query: float
-    instruction: str
-    selector: str
-    outcome: str = (
-        "pending"  # ok | timeout | http | connection | unparseable | out_of_range | infeasible | no_match | error
-    )
-    index: int | None = None
-    key: str | None = None
-    reason: str = ""
-    latency_s: float | None = None
-    t_applied: float | None = None
-    predicted_state: list[float] = field(default_factory=list)
-    available: list[int] = field(default_factory=list)
-
-    def as_dict(self) -> dict:
-        return asdict(self)
 
 
 @dataclass

@@ -11,13 +11,13 @@ from pathlib import Path
 import numpy as np
 
 from ..config import Settings
-from ..eval.metrics import flight_summary
 from ..modes import MODES
 from ..planning.ensemble import MppiEnsemble, heading_to_goal
 from ..sim.vehicle import MujocoVehicle
 from ..world.esdf import Esdf, load_or_build_esdf
 from ..world.scene import Scene, SceneError
 from .clock import SimClock, WallClock
+from .metrics import flight_summary
 from .mission import FlightResult, MissionLoop
 from .recording import NullRecorder, open_recorder
 

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..config import Settings
 from ..control.pid import PidTracker, Reference
+from ..messages import FlightTelemetry, SelectorTelemetry
 from ..modes import MODES
 from ..planning.ensemble import MppiEnsemble, PlanResult
 from ..vehicle.base import Vehicle, VehicleState
@@ -226,7 +227,7 @@ class MissionLoop:
         elif st.t >= m.timeout_s:
             self.outcome = "timeout"
 
-    def telemetry(self, st: VehicleState) -> dict:
+    def telemetry(self, st: VehicleState) -> FlightTelemetry:
         """What the loop knows at this instant: the flight record's telemetry and the core of the console's."""
         g = self.grounding
         selector = None
@@ -243,28 +244,26 @@ class MissionLoop:
                 if last.outcome == "ok"
                 else "failing"
             )
-            selector = {
-                "status": status,
-                "latency_estimate_s": round(g.latency_estimate_s, 3),
-                "failures_in_row": g.failures_in_row,
-            }
-        return {
-            "t": round(st.t, 4),
-            "flight_state": self.flight_state if self.outcome in (None, "landed") else self.outcome,
-            "hold_reason": self.hold_reason,
-            "mode": MODES[self.mode].key,
-            "mode_index": self.mode,
-            "mode_source": self.mode_source,
-            "position": np.round(st.p, 4).tolist(),
-            "velocity": np.round(st.v, 4).tolist(),
-            "yaw": round(st.yaw, 4),
-            "speed_mps": round(float(np.linalg.norm(st.v)), 4),
-            "altitude_m": round(float(st.p[2]), 4),
-            "clearance_m": round(self.esdf.distance_at(st.p) - self.settings.vehicle.radius_m, 4),
-            "instruction": g.instruction if g is not None else None,
-            "planner_ms": round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
-            "selector": selector,
-        }
+            selector = SelectorTelemetry(
+                status=status, latency_estimate_s=round(g.latency_estimate_s, 3), failures_in_row=g.failures_in_row
+            )
+        return FlightTelemetry(
+            t=round(st.t, 4),
+            flight_state=self.flight_state if self.outcome in (None, "landed") else self.outcome,
+            hold_reason=self.hold_reason,
+            mode=MODES[self.mode].key,
+            mode_index=self.mode,
+            mode_source=self.mode_source,
+            position=np.round(st.p, 4).tolist(),
+            velocity=np.round(st.v, 4).tolist(),
+            yaw=round(st.yaw, 4),
+            speed_mps=round(float(np.linalg.norm(st.v)), 4),
+            altitude_m=round(float(st.p[2]), 4),
+            clearance_m=round(self.esdf.distance_at(st.p) - self.settings.vehicle.radius_m, 4),
+            instruction=g.instruction if g is not None else None,
+            planner_ms=round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
+            selector=selector,
+        )
 
     def finish(self, if_unfinished: str = "aborted") -> FlightResult:
         """The flight's result; closes the selector and the record. A flight stopped before it ended (reset,
@@ -276,7 +275,7 @@ class MissionLoop:
             for d in self.grounding.decisions:  # answers that never came back are recorded as such
                 if d.outcome == "pending":
                     self.recorder.answer(d, st.t)
-            decisions = [d.as_dict() for d in self.grounding.decisions]
+            decisions = [d.model_dump() for d in self.grounding.decisions]
         result = FlightResult(
             outcome=self.outcome or if_unfinished,
             track=self.track,

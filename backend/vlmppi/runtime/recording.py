@@ -29,72 +29,47 @@ from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
 from .. import __version__
+from ..messages import (
+    Decision,
+    Event,
+    FlightTelemetry,
+    GeomInfo,
+    OperatorCommand,
+    Plan,
+    SceneRecord,
+    SelectorQuery,
+    standalone_schema,
+)
 from ..modes import MODES
 
 log = logging.getLogger(__name__)
 
-TOPICS = {
-    "/scene/info": "json: the scene's geoms, mission and camera, once (what replay rebuilds the world from)",
-    "/scene": "foxglove.SceneUpdate: obstacles, start and goal, once",
-    "/telemetry": "json: pose, velocity, mode and its source, clearance, flight state, at the PID rate",
-    "/tf": "foxglove.FrameTransform: world -> drone at the PID rate; drone -> fpv once",
-    "/plan": "json: the six optimal trajectories, feasibility, the flown mode, at the planning rate",
-    "/candidates": "foxglove.SceneUpdate: the six candidates in their colours, the flown one thicker",
-    "/fpv/image": "foxglove.CompressedImage: the FPV overlay frames as rendered (JPEG)",
-    "/fpv/calibration": "foxglove.CameraCalibration: the FPV pinhole, once",
-    "/selector/query": "json: each query's prompt, instruction, menu and predicted state",
-    "/selector/image": "foxglove.CompressedImage: the image sent with each query (JPEG)",
-    "/selector/answer": "json: each answer: index, reason, latency, outcome",
-    "/operator/command": "json: every operator command and its result",
-    "/log": "foxglove.Log: mode switches, holds, commands, the outcome",
-}
-TELEMETRY_FIELDS = (
-    "t",
-    "flight_state",
-    "hold_reason",
-    "mode",
-    "mode_index",
-    "mode_source",
-    "position",
-    "velocity",
-    "yaw",
-    "speed_mps",
-    "altitude_m",
-    "clearance_m",
-    "instruction",
-    "planner_ms",
-    "selector",
-)
+
+def _geom_info(g) -> GeomInfo:
+    return GeomInfo(
+        type=int(g.type),
+        name=g.name,
+        size=np.round(g.size, 6).tolist(),
+        pos=np.round(g.pos, 6).tolist(),
+        mat=np.round(g.mat, 9).reshape(-1).tolist(),
+        vertices=None if g.vertices is None else np.round(g.vertices, 6).tolist(),
+    )
 
 
-def _json_schema(name: str, required: tuple[str, ...], props: dict | None = None) -> dict:
-    return {"title": name, "type": "object", "required": list(required), "properties": props or {}}
-
-
-def _geom_dict(g) -> dict:
-    return {
-        "type": int(g.type),
-        "name": g.name,
-        "size": np.round(g.size, 6).tolist(),
-        "pos": np.round(g.pos, 6).tolist(),
-        "mat": np.round(g.mat, 9).reshape(-1).tolist(),
-        "vertices": None if g.vertices is None else np.round(g.vertices, 6).tolist(),
-    }
-
-
-def scene_info(scene, camera_cfg: dict) -> dict:
+def scene_info(scene, camera_cfg: dict, t0_ns: int = 0) -> SceneRecord:
     m = scene.mission
     lo, hi = scene.bounds()
-    return {
-        "name": scene.name,
-        "path": str(scene.path),
-        "start": m.start.tolist(),
-        "goal": m.goal.tolist(),
-        "bounds": [np.asarray(lo).tolist(), np.asarray(hi).tolist()],
-        "notes": scene.notes,
-        "geoms": [_geom_dict(g) for g in scene.geoms],
-        "camera": camera_cfg,
-    }
+    return SceneRecord(
+        name=scene.name,
+        path=str(scene.path),
+        start=m.start.tolist(),
+        goal=m.goal.tolist(),
+        bounds=[np.asarray(lo).tolist(), np.asarray(hi).tolist()],
+        notes=scene.notes,
+        geoms=[_geom_info(g) for g in scene.geoms],
+        camera=camera_cfg,
+        t0_ns=t0_ns,
+    )
 
 
 class _SinkErrors(logging.Filter):
@@ -166,25 +141,24 @@ class FlightRecorder:
                 compression=MCAPCompression.Zstd, chunk_size=1 << 20, compression_threads=0
             ),
         )
-        json_channel = lambda topic, title, req: foxglove.Channel(  # noqa: E731
+        json_channel = lambda topic, model: foxglove.Channel(  # noqa: E731
             topic,
             context=ctx,
             message_encoding="json",
             schema=foxglove.Schema(
-                name=title, encoding="jsonschema", data=json.dumps(_json_schema(title, req)).encode()
+                name=f"vlmppi.{model.__name__}",
+                encoding="jsonschema",
+                data=json.dumps(standalone_schema(model)).encode(),
             ),
         )
+        # the JSON channels carry messages.py's models; the others Foxglove's well-known schemas
         self._ch = {
-            "/scene/info": json_channel(
-                "/scene/info", "vlmppi.SceneInfo", ("name", "start", "goal", "geoms", "camera")
-            ),
-            "/telemetry": json_channel("/telemetry", "vlmppi.Telemetry", TELEMETRY_FIELDS),
-            "/plan": json_channel("/plan", "vlmppi.Plan", ("t", "modes", "feasible", "enabled", "selected", "points")),
-            "/selector/query": json_channel(
-                "/selector/query", "vlmppi.SelectorQuery", ("t_query", "instruction", "prompt")
-            ),
-            "/selector/answer": json_channel("/selector/answer", "vlmppi.SelectorAnswer", ("t_query", "outcome")),
-            "/operator/command": json_channel("/operator/command", "vlmppi.OperatorCommand", ("t", "command", "ok")),
+            "/scene/info": json_channel("/scene/info", SceneRecord),
+            "/telemetry": json_channel("/telemetry", FlightTelemetry),
+            "/plan": json_channel("/plan", Plan),
+            "/selector/query": json_channel("/selector/query", SelectorQuery),
+            "/selector/answer": json_channel("/selector/answer", Decision),
+            "/operator/command": json_channel("/operator/command", OperatorCommand),
             "/scene": fc.SceneUpdateChannel("/scene", context=ctx),
             "/candidates": fc.SceneUpdateChannel("/candidates", context=ctx),
             "/tf": fc.FrameTransformChannel("/tf", context=ctx),
@@ -243,9 +217,7 @@ class FlightRecorder:
     def _write_scene(self, scene, camera_cfg: dict) -> None:
         from foxglove import messages as fm
 
-        info = scene_info(scene, camera_cfg)
-        info["t0_ns"] = self._t0_ns
-        self._log("/scene/info", info, 0.0)
+        self._log("/scene/info", scene_info(scene, camera_cfg, self._t0_ns).model_dump_json(), 0.0)
         cubes, spheres, cylinders, triangles = [], [], [], []
         grey = fm.Color(r=0.69, g=0.65, b=0.59, a=1.0)
         for g in scene.geoms:
@@ -341,12 +313,12 @@ class FlightRecorder:
         )
 
     @_safe
-    def telemetry(self, tel: dict) -> None:
+    def telemetry(self, tel: FlightTelemetry) -> None:
         from foxglove import messages as fm
 
-        t = tel["t"]
-        self._log("/telemetry", tel, t)
-        p, yaw = tel["position"], tel["yaw"]
+        t = tel.t
+        self._log("/telemetry", tel.model_dump_json(), t)
+        p, yaw = tel.position, tel.yaw
         self._log(
             "/tf",
             fm.FrameTransform(
@@ -358,13 +330,13 @@ class FlightRecorder:
             ),
             t,
         )
-        mode = (tel["mode"], tel["mode_source"], tel["flight_state"])
+        mode = (tel.mode, tel.mode_source, tel.flight_state)
         if mode != self._last_mode:
             if self._last_mode is None or mode[:2] != self._last_mode[:2]:
-                self._event(t, f"mode {tel['mode']} ({tel['mode_source']})")
+                self._event(t, f"mode {tel.mode} ({tel.mode_source})")
             if self._last_mode is not None and mode[2] != self._last_mode[2]:
-                extra = f": {tel['hold_reason']}" if tel["flight_state"] == "holding" and tel["hold_reason"] else ""
-                self._event(t, f"flight state {tel['flight_state']}{extra}")
+                extra = f": {tel.hold_reason}" if tel.flight_state == "holding" and tel.hold_reason else ""
+                self._event(t, f"flight state {tel.flight_state}{extra}")
             self._last_mode = mode
 
     @_safe
@@ -372,20 +344,17 @@ class FlightRecorder:
         from foxglove import messages as fm
 
         pts = np.round(plan.states[:, :, 0:3], 3)
-        self._log(
-            "/plan",
-            {
-                "t": round(float(t), 4),
-                "modes": list(plan.modes),
-                "feasible": [bool(x) for x in plan.feasible],
-                "enabled": [bool(x) for x in enabled],
-                "min_gap": np.round(plan.min_gap, 3).tolist(),
-                "selected": int(selected),
-                "compute_ms": round(float(plan.compute_ms), 3),
-                "points": pts.tolist(),
-            },
-            t,
+        message = Plan.model_construct(  # built from trusted values at 20 Hz: not validated again
+            t=round(float(t), 4),
+            modes=[int(k) for k in plan.modes],
+            feasible=[bool(x) for x in plan.feasible],
+            enabled=[bool(x) for x in enabled],
+            min_gap=np.round(plan.min_gap, 3).tolist(),
+            selected=int(selected),
+            compute_ms=round(float(plan.compute_ms), 3),
+            points=pts.tolist(),
         )
+        self._log("/plan", message.model_dump_json(warnings=False), t)
         lines = []
         for row, k in enumerate(plan.modes):
             ok = bool(plan.feasible[row]) and enabled[k]
@@ -427,20 +396,17 @@ class FlightRecorder:
                 from ..grounding.overlay import encode_jpeg
 
                 jpeg = encode_jpeg(frame.overlay, self._jpeg_quality)
-        self._log(
-            "/selector/query",
-            {
-                "t_query": t,
-                "instruction": decision.instruction,
-                "selector": decision.selector,
-                "prompt": frame.prompt if frame is not None else "",
-                "available": decision.available,
-                "predicted_state": decision.predicted_state,
-                "image_sent": frame is not None and frame.jpeg is not None,
-                "image_bytes": len(jpeg) if jpeg else 0,
-            },
-            t,
+        query = SelectorQuery(
+            t_query=t,
+            instruction=decision.instruction,
+            selector=decision.selector,
+            prompt=frame.prompt if frame is not None else "",
+            available=decision.available,
+            predicted_state=decision.predicted_state,
+            image_sent=frame is not None and frame.jpeg is not None,
+            image_bytes=len(jpeg) if jpeg else 0,
         )
+        self._log("/selector/query", query.model_dump_json(), t)
         if jpeg:
             self._log(
                 "/selector/image",
@@ -451,17 +417,14 @@ class FlightRecorder:
     @_safe
     def answer(self, decision, t: float | None = None) -> None:
         t = decision.t_applied if decision.t_applied is not None else (t if t is not None else decision.t_query)
-        self._log("/selector/answer", decision.as_dict(), t)
+        self._log("/selector/answer", decision.model_dump_json(), t)
         what = decision.key if decision.outcome == "ok" else decision.reason
         self._event(t, f"selector {decision.outcome}: {what}", warn=decision.outcome != "ok")
 
     @_safe
     def command(self, t: float, command: str, args: dict, ok: bool, message: str) -> None:
-        self._log(
-            "/operator/command",
-            {"t": round(float(t), 4), "command": command, "args": args, "ok": bool(ok), "message": message},
-            t,
-        )
+        cmd = OperatorCommand(t=round(float(t), 4), command=command, args=args, ok=bool(ok), message=message)
+        self._log("/operator/command", cmd.model_dump_json(), t)
         self._event(
             t,
             f"operator {command} {json.dumps(args) if args else ''}".strip() + ("" if ok else f": {message}"),
@@ -471,8 +434,9 @@ class FlightRecorder:
     def _event(self, t: float, text: str, warn: bool = False) -> None:
         from foxglove import messages as fm
 
-        level = fm.LogLevel.Warning if warn else fm.LogLevel.Info
-        self._log("/log", fm.Log(timestamp=self._stamp(t), level=level, message=text, name="vlmppi"), t)
+        event = Event(t=t, level="warning" if warn else "info", text=text)
+        level = fm.LogLevel.Warning if event.level == "warning" else fm.LogLevel.Info
+        self._log("/log", fm.Log(timestamp=self._stamp(t), level=level, message=event.text, name="vlmppi"), t)
 
     def close(self, outcome: dict | None = None, t: float | None = None) -> None:
         """Write the outcome (when the flight has one) and the file's summary; idempotent."""

@@ -17,10 +17,12 @@ import numpy as np
 
 from ..config import CameraConfig, Settings
 from ..grounding.camera import PinholeCamera
+from ..messages import Decision, ModeInfo, ReplayState, Telemetry
+from ..modes import MODES
 from ..world.scene import Mission, Scene, StaticGeom
 from .records import RecordError, read_record
 from .service import CommandError
-from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out, mode_out
+from .snapshot import FrameSource, candidates_out, console_snapshot, mode_out
 
 
 def scene_from_info(info: dict) -> Scene:
@@ -80,6 +82,12 @@ class ReplayService(FrameSource):
         tel = rec.messages.get("/telemetry")
         if not tel:
             raise RecordError(f"{self.path} holds no telemetry: nothing to replay")
+        flown = max((max(m["modes"]) for _, m in rec.messages.get("/plan", []) if m["modes"]), default=-1)
+        if flown >= len(MODES):
+            raise RecordError(
+                f"{self.path} was flown with {flown + 1} modes, {len(MODES)} are registered here: "
+                "load its plug-ins with --mode-plugin FILE"
+            )
         self.tel = _Timeline([(m["t"], m) for _, m in tel])
         self.plans = _Timeline([(m["t"], m) for _, m in rec.messages.get("/plan", [])])
         frames = rec.messages.get("/fpv/image") or rec.messages.get("/selector/image") or []
@@ -101,7 +109,7 @@ class ReplayService(FrameSource):
         self._speed = float(speed)
         self._shown_frame = -1
         self._seq = 0
-        self._snapshot: dict | None = None
+        self._snapshot: tuple[Telemetry, str] | None = None
         self._stop = threading.Event()
         self.thread = threading.Thread(target=self._run, name="replay", daemon=True)
         if not self.frames.t:  # a headless flight renders no FPV: say so where the image would be
@@ -137,17 +145,20 @@ class ReplayService(FrameSource):
                     self._publish()
             last = now
 
-    def replay_state(self) -> dict:
-        return {
-            "file": str(self.path),
-            "duration_s": round(self.duration_s, 3),
-            "t": round(self._t, 3),
-            "playing": self._playing,
-            "speed": self._speed,
-            "complete": self.complete,
-        }
+    is_replay = True
+    record_path = None  # a replay writes no record
 
-    def replay_control(self, action: str, t: float | None = None, speed: float | None = None) -> dict:
+    def replay_state(self) -> ReplayState:
+        return ReplayState(
+            file=str(self.path),
+            duration_s=round(self.duration_s, 3),
+            t=round(self._t, 3),
+            playing=self._playing,
+            speed=self._speed,
+            complete=self.complete,
+        )
+
+    def replay_control(self, action: str, t: float | None = None, speed: float | None = None) -> ReplayState:
         with self._lock:
             if speed is not None:
                 self._speed = float(speed)
@@ -160,9 +171,9 @@ class ReplayService(FrameSource):
                 self._playing = False
             elif action == "seek":
                 if t is None:
-                    raise ValueError("seek needs t: the record time to jump to, in seconds")
+                    raise CommandError("seek needs t: the record time to jump to, in seconds", 422)
                 if not 0.0 <= t <= self.duration_s:
-                    raise ValueError(f"t = {t:g} s is outside the record (0 .. {self.duration_s:.2f} s)")
+                    raise CommandError(f"t = {t:g} s is outside the record (0 .. {self.duration_s:.2f} s)", 422)
                 self._t = float(t)
             self._publish()
             return self.replay_state()
@@ -205,7 +216,7 @@ class ReplayService(FrameSource):
         decisions = self._decisions_at(t)
         self._seq += 1
         m = self.scene.mission
-        self._snapshot = console_snapshot(
+        snap = console_snapshot(
             self._seq,
             tel,
             self.scene.name,
@@ -218,17 +229,23 @@ class ReplayService(FrameSource):
             self._frame_id,
             replay=self.replay_state(),
         )
+        self._snapshot = (snap, snap.model_dump_json())  # one object, so readers see a matching pair
 
-    def snapshot(self) -> dict:
-        return self._snapshot
+    def snapshot(self) -> Telemetry:
+        return self._snapshot[0]
 
-    def decisions(self) -> list[dict]:
-        return [decision_out(d) for d in self._decisions_at(self._t)]
+    def snapshot_json(self) -> tuple[int, str]:
+        """(seq, the snapshot as JSON): what the WebSocket sends, serialised once for every viewer."""
+        snap, text = self._snapshot
+        return snap.seq, text
+
+    def decisions(self) -> list[Decision]:
+        return [Decision.model_validate(d) for d in self._decisions_at(self._t)]
 
     def trail(self) -> np.ndarray:
         return self.positions[: self.tel.index(self._t) + 1][-2000:]
 
-    def mode_info(self, index: int) -> dict:
+    def mode_info(self, index: int) -> ModeInfo:
         plan = self.plans.at(self._t)  # on the menu as recorded; the parameters are today's config
         return mode_out(self.settings, index, plan["enabled"][index] if plan else True)
 

@@ -20,6 +20,7 @@ from ..grounding.camera import PinholeCamera
 from ..grounding.overlay import encode_jpeg, fpv_overlay
 from ..grounding.scheduler import GroundingScheduler, check_instruction
 from ..grounding.selectors import make_selector
+from ..messages import Decision, ModeInfo, Telemetry
 from ..modes import MODES, resolve_mode
 from ..planning.ensemble import MppiEnsemble, heading_to_goal
 from ..sim.vehicle import MujocoVehicle
@@ -28,7 +29,7 @@ from .clock import WallClock
 from .flight import world_for
 from .mission import MissionLoop
 from .recording import open_recorder
-from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out, mode_out
+from .snapshot import FrameSource, candidates_out, console_snapshot, mode_out
 
 log = logging.getLogger(__name__)
 
@@ -58,7 +59,7 @@ class MissionService(FrameSource):
         self.fpv_period = 1.0 / fpv_hz
         self.camera = PinholeCamera.from_config(settings.camera)
         self._cmds: queue.Queue = queue.Queue()
-        self._snapshot: dict | None = None
+        self._snapshot: tuple[Telemetry, str] | None = None
         self._seq = 0
         self._init_frames()
         self._last_render = 0.0
@@ -203,12 +204,12 @@ class MissionService(FrameSource):
         loop = self.loop
         tel = loop.telemetry(loop.vehicle.state())
         if not self.active and loop.outcome is None:
-            tel["flight_state"] = "idle"
+            tel.flight_state = "idle"
         plan = loop.plan
         g = loop.grounding
         self._seq += 1
         m = self.scene.mission
-        self._snapshot = console_snapshot(
+        snap = console_snapshot(
             self._seq,
             tel,
             self.scene.name,
@@ -216,16 +217,22 @@ class MissionService(FrameSource):
             m.goal,
             self.selector.name,
             self.selector.reads_image,
-            g.decisions[-1].as_dict() if g.decisions else None,
+            g.decisions[-1] if g.decisions else None,
             [] if plan is None else candidates_out(plan.modes, plan.states, plan.feasible, loop.enabled),
             self._frame_id,
         )
+        self._snapshot = (snap, snap.model_dump_json())  # one object, so readers see a matching pair
 
-    def snapshot(self) -> dict:
-        return self._snapshot
+    def snapshot(self) -> Telemetry:
+        return self._snapshot[0]
 
-    def decisions(self) -> list[dict]:
-        return [decision_out(d.as_dict()) for d in list(self.loop.grounding.decisions)]
+    def snapshot_json(self) -> tuple[int, str]:
+        """(seq, the snapshot as JSON): what the WebSocket sends, serialised once for every viewer."""
+        snap, text = self._snapshot
+        return snap.seq, text
+
+    def decisions(self) -> list[Decision]:
+        return list(self.loop.grounding.decisions)
 
     def trail(self) -> np.ndarray:
         tr = self.loop.track
@@ -394,9 +401,25 @@ class MissionService(FrameSource):
 
         return self._recorded("patch_mode", {"mode": mode.key, "enabled": enabled, "params": params}, fn, check)
 
-    def mode_info(self, index: int) -> dict:
+    def mode_info(self, index: int) -> ModeInfo:
         return mode_out(self.settings, index, self.loop.enabled[index])
+
+    # --- what the console asks of a live mission besides commands -------------------------------------
+
+    is_replay = False
+
+    @property
+    def record_path(self) -> str | None:
+        rec = self.loop.recorder
+        return None if rec.dead else str(rec.path)
+
+    def replay_state(self):
+        raise CommandError(
+            "the console is flying live, not replaying a record (start it with `vlmppi replay FILE`)", 404
+        )
+
+    replay_control = replay_state
 
     def _require_flying(self) -> None:
         if not self.active:
-            raise CommandError(f"no mission is flying (state: {self.snapshot()['flight_state']}); start one first")
+            raise CommandError(f"no mission is flying (state: {self.snapshot().flight_state}); start one first")

@@ -1,4 +1,4 @@
-"""The console's telemetry snapshot (server.models.Telemetry), built the same way live and in replay."""
+"""The console's telemetry snapshot (messages.Telemetry), built the same way live and in replay."""
 
 from __future__ import annotations
 
@@ -7,102 +7,77 @@ import time
 
 import numpy as np
 
+from ..messages import Candidate, Decision, FlightTelemetry, ModeInfo, SelectorStatus, SelectorTelemetry, Telemetry
 from ..modes import MODES
 
-DECISION_FIELDS = ("t_query", "t_applied", "instruction", "selector", "outcome", "index", "key", "reason", "latency_s")
 
-
-def decision_out(d: dict | None) -> dict | None:
-    return None if d is None else {k: d.get(k) for k in DECISION_FIELDS}
-
-
-def mode_out(settings, index: int, enabled: bool) -> dict:
+def mode_out(settings, index: int, enabled: bool) -> ModeInfo:
     """One entry of /api/modes: the catalog's fields, whether it is on the menu, its guide parameters."""
     m = MODES[index]
-    params = settings.modes.params(m.key).model_dump()
-    return {
-        "index": m.index,
-        "key": m.key,
-        "name": m.name,
-        "colour": m.colour,
-        "description": m.description,
-        "enabled": bool(enabled),
-        "params": {k: list(v) if isinstance(v, tuple) else v for k, v in params.items()},
-    }
+    params = settings.modes.params(m.key)
+    return ModeInfo(
+        index=m.index,
+        key=m.key,
+        name=m.name,
+        colour=m.colour,
+        colour_name=m.colour_name,
+        description=m.description,
+        enabled=bool(enabled),
+        params={k: list(v) if isinstance(v, tuple) else v for k, v in params.model_dump().items()},
+        params_schema=type(params).model_json_schema(),
+    )
 
 
-def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> list[dict]:
+def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> list[Candidate]:
     """Each mode's optimal trajectory for the page and the 3D view (every second waypoint is enough)."""
     out = []
     for row, k in enumerate(modes):
         pts = np.asarray(states[row])[::2, 0:3]
         out.append(
-            {
-                "index": k,
-                "key": MODES[k].key,
-                "colour": MODES[k].colour,
-                "feasible": bool(feasible[row]),
-                "enabled": bool(enabled[k]),
-                "points": np.round(pts, 3).tolist(),
-            }
+            Candidate(
+                index=k,
+                key=MODES[k].key,
+                colour=MODES[k].colour,
+                feasible=bool(feasible[row]),
+                enabled=bool(enabled[k]),
+                points=np.round(pts, 3).tolist(),
+            )
         )
     return out
 
 
 def console_snapshot(
     seq: int,
-    tel: dict,
+    tel: FlightTelemetry | dict,
     scene_name: str,
     start,
     goal,
     selector_name: str,
     reads_image: bool,
-    last_decision: dict | None,
-    candidates: list[dict],
+    last_decision: Decision | dict | None,
+    candidates: list[Candidate],
     fpv_frame: int,
     replay: dict | None = None,
-) -> dict:
+) -> Telemetry:
     """``tel`` is MissionLoop.telemetry (or its record); the rest is what the console adds around it."""
-    sel = tel.get("selector") or {"status": "idle", "latency_estimate_s": 0.0, "failures_in_row": 0}
-    snap = {
-        k: tel[k]
-        for k in (
-            "t",
-            "flight_state",
-            "hold_reason",
-            "mode",
-            "mode_index",
-            "mode_source",
-            "position",
-            "velocity",
-            "yaw",
-            "speed_mps",
-            "altitude_m",
-            "clearance_m",
-            "instruction",
-            "planner_ms",
-        )
-    }
-    snap.update(
+    tel = FlightTelemetry.model_validate(tel)
+    sel = tel.selector or SelectorTelemetry(status="idle", latency_estimate_s=0.0, failures_in_row=0)
+    return Telemetry(
+        **{k: getattr(tel, k) for k in FlightTelemetry.model_fields if k != "selector"},
         seq=seq,
         scene=scene_name,
         start=list(map(float, start)),
         goal=list(map(float, goal)),
         fpv_frame=fpv_frame,
         candidates=candidates,
-        selector={
-            "name": selector_name,
-            "reads_image": reads_image,
-            "status": sel["status"],
-            "latency_estimate_s": sel["latency_estimate_s"],
-            "failures_in_row": sel["failures_in_row"],
-            "last_decision": decision_out(last_decision),
-        },
-    )
-    snap["t"] = round(float(snap["t"]), 3)
-    if replay is not None:
-        snap["replay"] = replay
-    return snap
+        selector=SelectorStatus(
+            **sel.model_dump(),
+            name=selector_name,
+            reads_image=reads_image,
+            last_decision=None if last_decision is None else Decision.model_validate(last_decision),
+        ),
+        replay=replay,
+    ).model_copy(update={"t": round(float(tel.t), 3)})
 
 
 class FrameSource:

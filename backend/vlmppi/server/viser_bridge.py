@@ -127,24 +127,22 @@ class ViserBridge:
         snap = self.service.snapshot()
         if snap is None:
             return
-        if self._scene_name != snap["scene"]:
+        if self._scene_name != snap.scene:
             self.server.scene.reset()
             self._static()
         api = self.server.scene
-        p = snap["position"]
-        yaw = snap["yaw"]
+        p = snap.position
+        yaw = snap.yaw
         self.drone.position = tuple(p)
         self.drone.wxyz = (float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2)))
-        for c in snap["candidates"]:
-            pts = np.asarray(c["points"], dtype=np.float32)
+        for c in snap.candidates:
+            pts = np.asarray(c.points, dtype=np.float32)
             if len(pts) < 2:
                 continue
             segs = np.stack([pts[:-1], pts[1:]], axis=1)  # (M-1, 2, 3): one batched line-segment call each
-            flown = c["index"] == snap["mode_index"]
-            colour = hex_rgb(c["colour"]) if c["feasible"] and c["enabled"] else (120, 120, 120)
-            api.add_line_segments(
-                f"/candidates/{c['key']}", points=segs, colors=colour, thickness=0.05 if flown else 0.02
-            )
+            flown = c.index == snap.mode_index
+            colour = hex_rgb(c.colour) if c.feasible and c.enabled else (120, 120, 120)
+            api.add_line_segments(f"/candidates/{c.key}", points=segs, colors=colour, thickness=0.05 if flown else 0.02)
         trail = self.service.trail()
         if len(trail) >= 2:
             t = trail[:: max(1, len(trail) // 400)].astype(np.float32)

@@ -1,4 +1,5 @@
-"""Metrics of flown tracks, as the paper's Tables I-III define them."""
+"""Metrics of flown tracks, as the paper's Tables I-III define them: what a flight's summary reports and the
+evaluation's tables aggregate."""
 
 from __future__ import annotations
 
