@@ -8,12 +8,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
-import mujoco
 import numpy as np
 from matplotlib.patches import Ellipse, Polygon
 from scipy.spatial import ConvexHull
 
 from ..modes import BY_KEY, MODES
+from ..world.geometry import drawable
 from ..world.scene import Scene
 
 
@@ -23,36 +23,22 @@ def footprints(scene: Scene):
     room = (hi[0] - lo[0]) * (hi[1] - lo[1])
     out = []
     for g in scene.geoms:
-        t = g.type
-        if t == mujoco.mjtGeom.mjGEOM_PLANE:
+        d = drawable(g)
+        if d.kind == "plane" or (d.kind == "mesh" and d.mesh_vertices is None):
             continue
-        if t in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_MESH):
-            if t == mujoco.mjtGeom.mjGEOM_BOX:
-                s = g.size
-                c = np.array([[sx * s[0], sy * s[1], sz * s[2]] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-            else:
-                c = g.vertices
-            w = c @ g.mat.T + g.pos
+        if d.kind in ("box", "mesh"):
+            w = d.hull_vertices
             try:
                 hull = ConvexHull(w[:, :2])
             except Exception:
                 continue
-            poly = w[hull.vertices, :2]
-            area = hull.volume
-            top = w[:, 2].max()
-            bottom = w[:, 2].min()
-            if area > 0.5 * room and (top - bottom) < 0.5:
+            top, bottom = w[:, 2].max(), w[:, 2].min()
+            if hull.volume > 0.5 * room and (top - bottom) < 0.5:
                 continue  # a floor or ceiling slab
-            out.append(("poly", poly, top))
-        else:
-            r = g.size[0]
-            ext = np.abs(g.mat) @ (g.size[:3] if t == mujoco.mjtGeom.mjGEOM_ELLIPSOID else np.array([r, r, r]))
-            top = g.pos[2] + (
-                g.size[1] + (r if t == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0)
-                if t in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE)
-                else ext[2]
-            )
-            out.append(("ellipse", (g.pos[:2], 2 * ext[0], 2 * ext[1]), top))
+            out.append(("poly", w[hull.vertices, :2], top))
+        else:  # round: the ellipse of its world box in the plane
+            ext = d.half_extent_world
+            out.append(("ellipse", (d.pos[:2], 2 * ext[0], 2 * ext[1]), d.pos[2] + ext[2]))
     return out
 
 

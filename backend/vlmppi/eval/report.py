@@ -148,12 +148,6 @@ def write_tracks(trials: list[Trial], folder: Path) -> None:
                 w.writerow([f"{v:.4f}" for v in row] + [mode])
 
 
-def read_track(path: Path) -> np.ndarray:
-    with path.open() as f:
-        rows = list(csv.DictReader(f))
-    return np.array([[float(r[k]) for k in ("t", "x", "y", "z", "vx", "vy", "vz", "yaw")] for r in rows])
-
-
 def _pm(a, b, d=2):
     return f"{a:.{d}f} ± {b:.{d}f}"
 

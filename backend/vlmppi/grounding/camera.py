@@ -53,10 +53,6 @@ class PinholeCamera:
             near_m=c.near_m,
         )
 
-    @property
-    def fovy_deg(self) -> float:
-        return math.degrees(2.0 * math.atan(0.5 * self.height / self.fy))
-
 
 def project_to_pixels(
     points_w: np.ndarray, R_WB: np.ndarray, t_WB: np.ndarray, cam: PinholeCamera

@@ -1,4 +1,4 @@
-"""Asynchronous, latency-compensated mode selection (paper III-A; DESIGN.md "Time").
+"""Asynchronous, latency-compensated mode selection (paper III-A).
 
 At each query the scheduler estimates the selector's latency L (running mean of measured ones),
 predicts the state at t + L along the trajectory being flown, plans the six candidates from it, draws

@@ -38,7 +38,3 @@ def sum_components(x: torch.Tensor) -> torch.Tensor:
     over the leading dimension takes ~3x as long on CPU (25 us vs 9 us for 3 x 6x128x32)."""
     ones = torch.ones(1, x.shape[0], dtype=x.dtype, device=x.device)
     return torch.mm(ones, x.reshape(x.shape[0], -1)).view(x.shape[1:])
-
-
-def wrap_angle(a: torch.Tensor) -> torch.Tensor:
-    return torch.atan2(torch.sin(a), torch.cos(a))

@@ -25,8 +25,6 @@ from datetime import datetime
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import ConvexHull
-from scipy.spatial.transform import Rotation
 
 from .. import __version__
 from ..messages import (
@@ -41,6 +39,7 @@ from ..messages import (
     standalone_schema,
 )
 from ..modes import MODES
+from ..world.geometry import drawable, quat_xyzw, yaw_matrix
 
 log = logging.getLogger(__name__)
 
@@ -221,37 +220,25 @@ class FlightRecorder:
         cubes, spheres, cylinders, triangles = [], [], [], []
         grey = fm.Color(r=0.69, g=0.65, b=0.59, a=1.0)
         for g in scene.geoms:
-            q = Rotation.from_matrix(g.mat).as_quat()
+            d = drawable(g)
+            x, y, z, w = d.xyzw
             pose = fm.Pose(
-                position=fm.Vector3(x=float(g.pos[0]), y=float(g.pos[1]), z=float(g.pos[2])),
-                orientation=fm.Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3])),
+                position=fm.Vector3(x=float(d.pos[0]), y=float(d.pos[1]), z=float(d.pos[2])),
+                orientation=fm.Quaternion(x=x, y=y, z=z, w=w),
             )
-            s = np.asarray(g.size, dtype=float)
-            kind = _GEOM_NAMES.get(int(g.type))
-            ceiling = kind == "box" and s[2] < 0.06 and g.pos[2] > 2.0
-            colour = fm.Color(r=0.69, g=0.65, b=0.59, a=0.25) if ceiling else grey
-            if kind == "box":
-                cubes.append(
-                    fm.CubePrimitive(pose=pose, size=fm.Vector3(x=2 * s[0], y=2 * s[1], z=2 * s[2]), color=colour)
-                )
-            elif kind in ("sphere", "ellipsoid"):
-                d = 2 * s if kind == "ellipsoid" else np.full(3, 2 * s[0])
-                spheres.append(fm.SpherePrimitive(pose=pose, size=fm.Vector3(x=d[0], y=d[1], z=d[2]), color=grey))
-            elif kind in ("cylinder", "capsule"):
-                h = 2 * s[1] + (2 * s[0] if kind == "capsule" else 0.0)
-                cylinders.append(
-                    fm.CylinderPrimitive(pose=pose, size=fm.Vector3(x=2 * s[0], y=2 * s[0], z=h), color=grey)
-                )
-            elif kind == "plane":  # the floor: a thin slab (a plane of size 0 is infinite; draw 20 m)
-                w, d = (2 * s[0] if s[0] > 0 else 20.0), (2 * s[1] if s[1] > 0 else 20.0)
-                cubes.append(
-                    fm.CubePrimitive(
-                        pose=pose, size=fm.Vector3(x=w, y=d, z=0.01), color=fm.Color(r=0.5, g=0.5, b=0.5, a=0.6)
-                    )
-                )
-            elif kind == "mesh" and g.vertices is not None:
-                v = np.asarray(g.vertices) @ np.asarray(g.mat).T + g.pos
-                tri = v[ConvexHull(v).simplices].reshape(-1, 3)
+            size = fm.Vector3(**dict(zip("xyz", map(float, d.extents))))
+            if d.kind == "box":
+                colour = fm.Color(r=0.69, g=0.65, b=0.59, a=0.25) if d.is_ceiling else grey
+                cubes.append(fm.CubePrimitive(pose=pose, size=size, color=colour))
+            elif d.kind in ("sphere", "ellipsoid"):
+                spheres.append(fm.SpherePrimitive(pose=pose, size=size, color=grey))
+            elif d.kind in ("cylinder", "capsule"):
+                cylinders.append(fm.CylinderPrimitive(pose=pose, size=size, color=grey))
+            elif d.kind == "plane":  # the floor: a thin slab
+                size.z = 0.01
+                cubes.append(fm.CubePrimitive(pose=pose, size=size, color=fm.Color(r=0.5, g=0.5, b=0.5, a=0.6)))
+            elif d.kind == "mesh" and d.mesh_vertices is not None:
+                tri = d.hull_vertices[d.hull_faces].reshape(-1, 3)
                 triangles.append(
                     fm.TriangleListPrimitive(points=[fm.Point3(x=a, y=b, z=c) for a, b, c in tri.tolist()], color=grey)
                 )
@@ -282,7 +269,7 @@ class FlightRecorder:
         from ..grounding.camera import rotation_camera_from_body
 
         cam = camera_cfg
-        q = Rotation.from_matrix(rotation_camera_from_body(cam["pitch_deg"]).T).as_quat()  # the optical frame
+        q = quat_xyzw(rotation_camera_from_body(cam["pitch_deg"]).T)  # the optical frame
         t = cam["t_bc_m"]
         self._log(
             "/tf",
@@ -326,7 +313,7 @@ class FlightRecorder:
                 parent_frame_id="world",
                 child_frame_id="drone",
                 translation=fm.Vector3(x=p[0], y=p[1], z=p[2]),
-                rotation=fm.Quaternion(x=0.0, y=0.0, z=float(np.sin(yaw / 2)), w=float(np.cos(yaw / 2))),
+                rotation=fm.Quaternion(**dict(zip("xyzw", quat_xyzw(yaw_matrix(yaw))))),
             ),
             t,
         )
@@ -453,9 +440,6 @@ class FlightRecorder:
             except Exception as e:
                 self._die(f"closing {self.path} failed ({type(e).__name__}: {e})")
             self.dead = True
-
-
-_GEOM_NAMES = {0: "plane", 2: "sphere", 3: "capsule", 4: "ellipsoid", 5: "cylinder", 6: "box", 7: "mesh"}
 
 
 def _pose(p):

@@ -8,51 +8,37 @@ import logging
 import threading
 import time
 
-import mujoco
 import numpy as np
-from scipy.spatial import ConvexHull
 
 from ..grounding.overlay import hex_rgb
+from ..world.geometry import drawable, quat_wxyz, yaw_matrix
 from ..world.scene import Scene
 
 log = logging.getLogger(__name__)
-
-
-def _wxyz(mat: np.ndarray) -> tuple[float, float, float, float]:
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, np.ascontiguousarray(mat).reshape(-1))
-    return tuple(float(x) for x in q)
 
 
 def add_scene(server, scene: Scene, root: str = "/scene") -> None:
     """Each static geom as the closest viser primitive (boxes, spheres, cylinders; hulls for meshes)."""
     api = server.scene
     for i, g in enumerate(scene.geoms):
+        d = drawable(g)
         name = f"{root}/{g.name or 'geom'}_{i}"
         rgb = (175, 165, 150)
-        pos, wxyz, s = tuple(map(float, g.pos)), _wxyz(g.mat), g.size
-        t = g.type
-        if t == mujoco.mjtGeom.mjGEOM_BOX:
-            op = 0.25 if s[2] < 0.06 and g.pos[2] > 2.0 else None  # a ceiling slab: see through it
-            api.add_box(name, color=rgb, dimensions=tuple(2 * s[:3]), position=pos, wxyz=wxyz, opacity=op)
-        elif t == mujoco.mjtGeom.mjGEOM_SPHERE:
-            api.add_icosphere(name, radius=float(s[0]), color=rgb, position=pos)
-        elif t == mujoco.mjtGeom.mjGEOM_ELLIPSOID:
-            api.add_icosphere(name, radius=1.0, color=rgb, position=pos, wxyz=wxyz, scale=tuple(map(float, s[:3])))
-        elif t in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE):
-            api.add_cylinder(name, radius=float(s[0]), height=float(2 * s[1]), color=rgb, position=pos, wxyz=wxyz)
-        elif t == mujoco.mjtGeom.mjGEOM_MESH and g.vertices is not None:
-            v = g.vertices @ g.mat.T + g.pos
-            hull = ConvexHull(v)
-            api.add_mesh_simple(name, vertices=v.astype(np.float32), faces=hull.simplices.astype(np.uint32), color=rgb)
-        elif t == mujoco.mjtGeom.mjGEOM_PLANE:
-            api.add_grid(
-                name,
-                width=float(2 * s[0]) if s[0] > 0 else 20.0,
-                height=float(2 * s[1]) if s[1] > 0 else 20.0,
-                position=pos,
-                wxyz=wxyz,
-            )
+        pos, wxyz = tuple(map(float, d.pos)), d.wxyz
+        if d.kind == "box":
+            op = 0.25 if d.is_ceiling else None  # see into the room from above
+            api.add_box(name, color=rgb, dimensions=tuple(map(float, d.extents)), position=pos, wxyz=wxyz, opacity=op)
+        elif d.kind in ("sphere", "ellipsoid"):
+            scale = tuple(map(float, d.extents / 2))
+            api.add_icosphere(name, radius=1.0, color=rgb, position=pos, wxyz=wxyz, scale=scale)
+        elif d.kind in ("cylinder", "capsule"):
+            api.add_cylinder(name, radius=d.radius, height=d.length, color=rgb, position=pos, wxyz=wxyz)
+        elif d.kind == "mesh" and d.mesh_vertices is not None:
+            v, faces = d.hull_vertices.astype(np.float32), d.hull_faces.astype(np.uint32)
+            api.add_mesh_simple(name, vertices=v, faces=faces, color=rgb)
+        elif d.kind == "plane":
+            w, h, _ = map(float, d.extents)
+            api.add_grid(name, width=w, height=h, position=pos, wxyz=wxyz)
 
 
 class ViserBridge:
@@ -110,7 +96,7 @@ class ViserBridge:
             aspect=cam.width / cam.height,
             scale=0.25,
             position=tuple(map(float, cam.t_BC)),
-            wxyz=_wxyz(cam.R_CB.T),
+            wxyz=quat_wxyz(cam.R_CB.T),
             color=(40, 40, 40),
         )
 
@@ -134,7 +120,7 @@ class ViserBridge:
         p = snap.position
         yaw = snap.yaw
         self.drone.position = tuple(p)
-        self.drone.wxyz = (float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2)))
+        self.drone.wxyz = quat_wxyz(yaw_matrix(yaw))
         for c in snap.candidates:
             pts = np.asarray(c.points, dtype=np.float32)
             if len(pts) < 2:

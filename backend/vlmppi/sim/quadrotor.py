@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from ..config import Settings, VehicleConfig
+from ..world.geometry import quat_wxyz, yaw_matrix
 from ..world.scene import Scene, load_spec
 
 DRONE_PREFIX = "drone/"
@@ -75,8 +76,8 @@ def build_sim_model(scene: Scene, settings: Settings, start: np.ndarray, yaw: fl
     from .render import configure_camera
 
     configure_camera(child.camera("fpv"), settings.camera, rotation_camera_from_body(settings.camera.pitch_deg))
-    quat = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
-    frame = spec.worldbody.add_frame(pos=list(map(float, start)), quat=list(map(float, quat)))
+    quat = quat_wxyz(yaw_matrix(yaw))  # MuJoCo's order, like viser's
+    frame = spec.worldbody.add_frame(pos=list(map(float, start)), quat=list(quat))
     spec.attach(child, prefix=DRONE_PREFIX, frame=frame)
     if not spec.lights:
         spec.worldbody.add_light(

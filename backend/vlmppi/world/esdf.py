@@ -11,12 +11,12 @@ import logging
 from dataclasses import dataclass
 from pathlib import Path
 
-import mujoco
 import numpy as np
 import torch
 from scipy import ndimage
 from scipy.spatial import ConvexHull
 
+from .geometry import drawable, geom_kind
 from .scene import Scene, StaticGeom
 
 log = logging.getLogger(__name__)
@@ -26,29 +26,29 @@ ESDF_FORMAT = 2  # bump when the construction changes so stale caches are rebuil
 def _sdf_local(g: StaticGeom, q: np.ndarray) -> np.ndarray:
     """Signed distance of points q (M, 3), already in the geom frame, for a primitive geom."""
     s = g.size
-    t = g.type
-    if t == mujoco.mjtGeom.mjGEOM_SPHERE:
+    kind = geom_kind(g.type)
+    if kind == "sphere":
         return np.linalg.norm(q, axis=1) - s[0]
-    if t == mujoco.mjtGeom.mjGEOM_BOX:
+    if kind == "box":
         d = np.abs(q) - s[:3]
         outside = np.linalg.norm(np.maximum(d, 0.0), axis=1)
         inside = np.minimum(d.max(axis=1), 0.0)
         return outside + inside
-    if t == mujoco.mjtGeom.mjGEOM_CAPSULE:
+    if kind == "capsule":
         zc = np.clip(q[:, 2], -s[1], s[1])
         return np.sqrt(q[:, 0] ** 2 + q[:, 1] ** 2 + (q[:, 2] - zc) ** 2) - s[0]
-    if t == mujoco.mjtGeom.mjGEOM_CYLINDER:
+    if kind == "cylinder":
         dr = np.sqrt(q[:, 0] ** 2 + q[:, 1] ** 2) - s[0]
         dz = np.abs(q[:, 2]) - s[1]
         return np.minimum(np.maximum(dr, dz), 0.0) + np.sqrt(np.maximum(dr, 0) ** 2 + np.maximum(dz, 0) ** 2)
-    if t == mujoco.mjtGeom.mjGEOM_ELLIPSOID:
+    if kind == "ellipsoid":
         # the usual first-order bound: exact on the surface and at the axes, a close underestimate elsewhere
         k0 = np.linalg.norm(q / s, axis=1)
         k1 = np.linalg.norm(q / (s * s), axis=1)
         return np.where(k1 > 1e-12, k0 * (k0 - 1.0) / np.maximum(k1, 1e-12), -s.min())
-    if t == mujoco.mjtGeom.mjGEOM_PLANE:
+    if kind == "plane":
         return q[:, 2]  # the half-space below the plane is solid
-    raise ValueError(f"no closed-form distance for geom type {t}")
+    raise ValueError(f"no closed-form distance for a {kind}")
 
 
 @dataclass
@@ -151,8 +151,7 @@ class Esdf:
 
 
 def _mesh_sdf(g: StaticGeom, pts: np.ndarray, grid_shape: tuple, voxel: float) -> np.ndarray:
-    verts_w = g.vertices @ g.mat.T + g.pos
-    hull = ConvexHull(verts_w)
+    hull = ConvexHull(drawable(g).hull_vertices)
     normals, offsets = hull.equations[:, :3], hull.equations[:, 3]
     plane = (pts @ normals.T + offsets).max(axis=1)  # exact inside, a lower bound outside
     occ = (plane <= 0).reshape(grid_shape)
@@ -171,7 +170,7 @@ def build_esdf(scene: Scene, voxel: float, padding: float, device: str = "cpu") 
     pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
     sdf = np.full(len(pts), np.inf)
     for g in scene.geoms:
-        if g.type == mujoco.mjtGeom.mjGEOM_MESH:
+        if geom_kind(g.type) == "mesh":
             d = _mesh_sdf(g, pts, tuple(n), voxel)
         else:
             d = _sdf_local(g, (pts - g.pos) @ g.mat)

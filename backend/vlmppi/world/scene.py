@@ -35,7 +35,7 @@ class Mission:
 
     @property
     def n_lat(self) -> np.ndarray:
-        """z x n_long: points LEFT of the mission axis (DESIGN.md conventions)."""
+        """z x n_long: points LEFT of the mission axis, so a positive lateral offset is left of it."""
         return np.cross([0.0, 0.0, 1.0], self.n_long)
 
 
@@ -73,10 +73,13 @@ class Scene:
         """Axis-aligned bounds of the finite geoms (planes are infinite and excluded)."""
         lo = np.full(3, np.inf)
         hi = np.full(3, -np.inf)
+        from .geometry import drawable
+
         for g in self.geoms:
-            if g.type == mujoco.mjtGeom.mjGEOM_PLANE:
+            d = drawable(g)
+            if d.kind == "plane":
                 continue
-            ext = _geom_half_extent(g)
+            ext = d.half_extent_world
             lo = np.minimum(lo, g.pos - ext)
             hi = np.maximum(hi, g.pos + ext)
         for p in (self.mission.start, self.mission.goal):
@@ -94,23 +97,6 @@ SUPPORTED = {
     mujoco.mjtGeom.mjGEOM_BOX,
     mujoco.mjtGeom.mjGEOM_MESH,
 }
-
-
-def _geom_half_extent(g: StaticGeom) -> np.ndarray:
-    t = g.type
-    s = g.size
-    if t == mujoco.mjtGeom.mjGEOM_MESH and g.vertices is not None:
-        w = g.vertices @ g.mat.T
-        return np.max(np.abs(w), axis=0)
-    if t == mujoco.mjtGeom.mjGEOM_SPHERE:
-        local = np.array([s[0]] * 3)
-    elif t == mujoco.mjtGeom.mjGEOM_CAPSULE:
-        local = np.array([s[0], s[0], s[1] + s[0]])
-    elif t == mujoco.mjtGeom.mjGEOM_CYLINDER:
-        local = np.array([s[0], s[0], s[1]])
-    else:  # box, ellipsoid
-        local = np.array(s[:3])
-    return np.abs(g.mat) @ local
 
 
 def parse_point(text: str, what: str) -> np.ndarray:
