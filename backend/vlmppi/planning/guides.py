@@ -67,7 +67,8 @@ class EnsembleGuide:
                     stacked = {name: float(v) if isinstance(v, int | float) else v for name, v in ws[0].items()}
                 else:
                     stacked = {name: _stack([w[name] for w in ws], H, t) for name in ws[0]}
-                self.runs.append((add, rows, stacked))
+                self.runs.append((add, rows, (rows.start, rows.stop), stacked))
+        self.runs.sort(key=lambda run: run[2])  # terms on the same rows next to each other: they share one view
 
     def __call__(self, r: costs.RolloutBatch, z_now: float) -> torch.Tensor:
         """J_guide of every row from the drone's altitude z_now; r.to_goal (goal - p) is used when given."""
@@ -80,6 +81,9 @@ class EnsembleGuide:
             J = self.offset.expand(*r.d.shape).clone()
         else:
             J += self.offset
-        for add, rows, w in self.runs:
-            add(J[rows], r.rows(rows), w, self.ctx)
+        key = view = None
+        for add, rows, rows_key, w in self.runs:
+            if rows_key != key:  # one lazily sliced view of the batch per run of rows
+                key, view = rows_key, r.rows(rows)
+            add(J[rows], view, w, self.ctx)
         return J

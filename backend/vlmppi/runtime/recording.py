@@ -226,7 +226,8 @@ class FlightRecorder:
                 position=fm.Vector3(x=float(d.pos[0]), y=float(d.pos[1]), z=float(d.pos[2])),
                 orientation=fm.Quaternion(x=x, y=y, z=z, w=w),
             )
-            size = fm.Vector3(**dict(zip("xyz", map(float, d.extents))))
+            ex, ey, ez = map(float, d.extents)
+            size = fm.Vector3(x=ex, y=ey, z=ez if d.kind != "plane" else 0.01)  # the floor: a thin slab
             if d.kind == "box":
                 colour = fm.Color(r=0.69, g=0.65, b=0.59, a=0.25) if d.is_ceiling else grey
                 cubes.append(fm.CubePrimitive(pose=pose, size=size, color=colour))
@@ -234,8 +235,7 @@ class FlightRecorder:
                 spheres.append(fm.SpherePrimitive(pose=pose, size=size, color=grey))
             elif d.kind in ("cylinder", "capsule"):
                 cylinders.append(fm.CylinderPrimitive(pose=pose, size=size, color=grey))
-            elif d.kind == "plane":  # the floor: a thin slab
-                size.z = 0.01
+            elif d.kind == "plane":
                 cubes.append(fm.CubePrimitive(pose=pose, size=size, color=fm.Color(r=0.5, g=0.5, b=0.5, a=0.6)))
             elif d.kind == "mesh" and d.mesh_vertices is not None:
                 tri = d.hull_vertices[d.hull_faces].reshape(-1, 3)
