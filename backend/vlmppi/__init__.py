@@ -1,4 +1,5 @@
-"""vlmppi: language-conditioned drone navigation with a six-mode MPPI ensemble."""
+"""vlmppi: language-conditioned drone navigation with an ensemble of behaviour-conditioned MPPI planners
+(the paper's six modes, and plug-ins)."""
 
 import os
 from pathlib import Path

@@ -1,7 +1,7 @@
 """Asynchronous, latency-compensated mode selection (paper III-A).
 
 At each query the scheduler estimates the selector's latency L (running mean of measured ones),
-predicts the state at t + L along the trajectory being flown, plans the six candidates from it, draws
+predicts the state at t + L along the trajectory being flown, plans every mode's candidate from it, draws
 them on the current FPV frame and asks the selector in a worker thread. The planner and PID keep
 flying the last selected mode meanwhile. The answer takes effect at t_query + L in the loop's time:
 the synthetic latency for the offline selector, the measured one for the others (under SimClock the

@@ -1,4 +1,4 @@
-"""One-shot grounding at the mission start: plan the six candidates, render the overlay, ask."""
+"""One-shot grounding at the mission start: plan every mode's candidate, render the overlay, ask."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """The mission loop: physics 500 Hz (inside the vehicle), PID 50 Hz, MPPI 20 Hz, on one Clock.
 
 The loop advances in slices of the greatest common period of the rates; at each slice it runs what
-is due. The planner always plans all six modes; the tracker follows the selected one.
+is due. The planner always plans every registered mode; the tracker follows the selected one.
 """
 
 from __future__ import annotations

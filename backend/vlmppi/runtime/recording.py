@@ -1,7 +1,7 @@
 """Flight records: every flight as one MCAP file, crash-safe, that opens in Foxglove with no setup.
 
 Foxglove's well-known schemas (protobuf, through foxglove-sdk) carry what Foxglove draws: the scene's
-obstacles and the six candidates (SceneUpdate), the drone's pose (FrameTransform), the FPV overlay and
+obstacles and every mode's candidate (SceneUpdate), the drone's pose (FrameTransform), the FPV overlay and
 the images sent to the selector (CompressedImage), events (Log). JSON channels with a JSON schema carry
 what the console replays and the plots read: telemetry, the plan, selector queries and answers,
 operator commands, the scene's geometry. Message log times are the flight's clock (sim time under

@@ -1,4 +1,4 @@
-"""The 3D view in viser: the scene's obstacles, the drone, the six candidates in their colours (the
+"""The 3D view in viser: the scene's obstacles, the drone, every mode's candidate in its colour (the
 flown one thicker), the flown trail, start and goal, and the FPV frustum. It reads the service's
 telemetry only; it never touches the loop."""
 
