@@ -66,3 +66,26 @@ def test_cli_config_runs():
         env={"PYTHONPATH": str(ROOT / "backend"), "PATH": "/usr/bin:/bin"},
     )
     assert out.returncode == 0 and "temperature:" in out.stdout
+
+
+def test_reading_a_plugins_parameters_leaves_the_settings_portable(settings):
+    """Reading a plug-in's parameters stores nothing, so settings handed to eval's workers (as JSON) hold no
+    section for a mode those processes do not know; a live edit is stored and travels with its plug-in."""
+    from vlmppi.modes import registered
+
+    plugin = ROOT / "examples" / "custom_mode.py"
+    s = Settings.model_validate_json(settings.model_dump_json())
+    with registered(plugin):
+        assert s.modes.params("low_fly").height_m == 0.6  # the plug-in's defaults
+    again = Settings.model_validate_json(s.model_dump_json())
+    assert again.modes.model_extra == {}
+    with registered(plugin):
+        s.modes.set_params("low_fly", s.modes.params("low_fly").model_copy(update={"height_m": 0.8}))
+        s.modes.plugins.append(plugin)
+        text = s.model_dump_json()
+    with registered():  # the registry as it was afterwards
+        moved = Settings.model_validate_json(text)  # loads the plug-in from modes.plugins, as a worker does
+        assert moved.modes.params("low_fly").height_m == 0.8
+    from vlmppi.modes import KEYS
+
+    assert "low_fly" not in KEYS

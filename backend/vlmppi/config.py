@@ -111,19 +111,22 @@ class ModesConfigBase(BaseModel):
         return self
 
     def params(self, key: str) -> ModeParams:
-        """The parameters of mode ``key``; a plug-in registered after these settings were made gets its
-        defaults here (and keeps them, so live edits stick)."""
+        """The parameters of mode ``key``; a plug-in registered after these settings were made has its
+        defaults until ``set_params`` (a live edit) stores some. Reading stores nothing: settings passed
+        on (to eval's workers) hold no section for a mode that was not configured."""
         value = getattr(self, key, None)
         if value is None:
             mode = BY_KEY.get(key)
             if mode is None:
                 raise KeyError(key)
             value = type(mode).Params()
-            self.__pydantic_extra__[key] = value
         return value
 
     def set_params(self, key: str, value: ModeParams) -> None:
-        setattr(self, key, value)
+        if key in type(self).model_fields:
+            setattr(self, key, value)
+        else:
+            self.__pydantic_extra__[key] = value
 
 
 # one section per registered mode (the paper's six, known when this module loads; plug-ins as extras)
