@@ -19,8 +19,8 @@ class UsageError(Exception):
     pass
 
 
-def _scene_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--scene", default="apartment", help="bundled scene name or a path to an MJCF file")
+def _scene_args(p: argparse.ArgumentParser, default: str | None = "apartment") -> None:
+    p.add_argument("--scene", default=default, help="bundled scene name or a path to an MJCF file")
     p.add_argument("--start", help="x,y,z in metres (required for an MJCF without a mission)")
     p.add_argument("--goal", help="x,y,z in metres")
 
@@ -35,6 +35,10 @@ def _load(args):
 
 
 def _apply_args(settings, args):
+    if getattr(args, "map", None):
+        if not Path(args.map).is_file():
+            raise UsageError(f"--map {args.map}: no such file")
+        settings.world.map_file = Path(args.map).resolve()
     if getattr(args, "no_record", False):
         settings.record.enabled = False
     if getattr(args, "selector", None):
@@ -57,6 +61,14 @@ def cmd_fly(args) -> int:
         mode = resolve_mode(args.mode if args.mode is not None else "shortest")
     except ValueError as e:
         raise UsageError(str(e)) from None
+    from .runtime.vehicles import is_real
+
+    if is_real(args.vehicle):
+        return _fly_real(args, mode, language)
+    for flag in ("connect", "camera", "takeoff"):
+        if getattr(args, flag):
+            raise UsageError(f"--{flag} is for a real vehicle (--vehicle mavlink); the sim flies in this process")
+    args.scene = args.scene or "apartment"
     settings, scene = _load(args)
     if args.timeout is not None:
         settings.mission.timeout_s = args.timeout
@@ -79,6 +91,69 @@ def cmd_fly(args) -> int:
         out = {"scene": scene.name, "mode": mode.key, "seed": args.seed, **flight.summary}
     out["record"] = str(flight.record) if flight.record else None
     if args.out:
+        write_track_csv(flight.result, args.out)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for k, v in out.items():
+            print(f"{k:>24}: {v}")
+    return 0
+
+
+def _fly_real(args, mode, language: bool) -> int:
+    from .config import Settings
+    from .grounding.scheduler import InstructionError
+    from .grounding.selectors import SelectorError, make_selector
+    from .grounding.stream import CalibrationError
+    from .runtime.real_flight import fly_real
+    from .runtime.vehicles import map_scene
+    from .vehicle.base import VehicleError
+    from .world.scan import MapError
+    from .world.scene import load_scene, parse_point
+
+    if args.time_scale not in (0.0, 1.0):
+        raise UsageError("--time-scale is for the sim: a real vehicle flies in real time")
+    settings = _apply_args(Settings(), args)
+    if args.timeout is not None:
+        settings.mission.timeout_s = args.timeout
+    try:
+        if args.map and args.scene is None:
+            if not args.goal:
+                raise UsageError("--goal x,y,z is needed: a map from a scan has no mission")
+            goal = parse_point(args.goal, "--goal")
+            scene = map_scene(settings.world.map_file, settings, goal, goal)  # the start: where the drone is
+        else:
+            scene = load_scene(args.scene or "apartment", settings.world.scenes_dir, start=args.start, goal=args.goal)
+        instructions = None
+        selector = None
+        if language:
+            instructions = ([(0.0, args.prompt)] if args.prompt is not None else []) + [
+                (float(t), x) for t, x in args.at
+            ]
+            selector = make_selector(settings)
+        flight = fly_real(
+            settings,
+            scene,
+            args.vehicle,
+            args.connect,
+            mode=None if language else mode.index,
+            instructions=instructions,
+            selector=selector,
+            camera_source=args.camera,
+            calibration=Path(args.camera_calibration) if args.camera_calibration else None,
+            takeoff=args.takeoff,
+            land=not args.no_land,
+            seed=args.seed,
+        )
+    except (InstructionError, SelectorError, VehicleError, MapError, CalibrationError) as e:
+        raise UsageError(str(e)) from None
+    out = {"scene": scene.name, "seed": args.seed}
+    out.update({"selector": selector.name} if language else {"mode": mode.key})
+    out.update(flight.summary)
+    out["record"] = str(flight.record) if flight.record else None
+    if args.out:
+        from .runtime.flight import write_track_csv
+
         write_track_csv(flight.result, args.out)
     if args.json:
         print(json.dumps(out))
@@ -221,6 +296,70 @@ def cmd_replay(args) -> int:
     return _run_console(app, args, service, bridge)
 
 
+def cmd_sim_vehicle(args) -> int:
+    import signal
+
+    from .config import Settings
+    from .sim.autopilot import PARAMS
+    from .sim.mavlink_server import SimVehicleServer
+    from .world.scene import load_scene
+
+    settings = Settings()
+    scene = load_scene(args.scene, settings.world.scenes_dir, start=args.start, goal=args.goal)
+    params = {}
+    for item in args.param:
+        name, _, value = item.partition("=")
+        if name not in PARAMS:
+            raise UsageError(f"unknown parameter {name!r}; known: {', '.join(PARAMS)}")
+        try:
+            params[name] = float(value)
+        except ValueError:
+            raise UsageError(f"--param {item}: the value must be a number") from None
+    try:
+        server = SimVehicleServer(
+            settings,
+            scene,
+            args.mavlink,
+            args.camera_port,
+            fps=args.fps,
+            params=params,
+            refuse_offboard=args.refuse_offboard,
+        )
+    except OSError as e:
+        raise UsageError(f"cannot open {args.mavlink} or the camera port {args.camera_port}: {e}") from None
+    signal.signal(signal.SIGTERM, lambda *_: server.stop())
+    signal.signal(signal.SIGINT, lambda *_: server.stop())
+    cam = f"http://127.0.0.1:{args.camera_port}/fpv.mjpg" if args.camera_port else "off"
+    print(f"vlmppi sim-vehicle: {scene.name}, MAVLink {args.mavlink}, camera {cam}", flush=True)
+    server.run()
+    return 0
+
+
+def cmd_scenes(args) -> int:
+    from .config import Settings
+    from .world.scan import MapError, sample_scene_surfaces, write_cloud
+    from .world.scene import list_scenes, load_scene
+
+    settings = Settings()
+    if args.action == "list":
+        for name in list_scenes(settings.world.scenes_dir):
+            sc = load_scene(name, settings.world.scenes_dir)
+            print(f"{name:<12} start {tuple(sc.mission.start)}  goal {tuple(sc.mission.goal)}")
+        return 0
+    if not args.scene or not args.out:
+        raise UsageError("scenes export-cloud needs a scene and an output file: export-cloud apartment out.ply")
+    if args.spacing <= 0 or args.noise < 0:
+        raise UsageError("--spacing must be > 0 and --noise >= 0 (metres)")
+    scene = load_scene(args.scene, settings.world.scenes_dir)
+    pts = sample_scene_surfaces(scene, spacing_m=args.spacing, noise_m=args.noise, seed=args.seed)
+    try:
+        write_cloud(Path(args.out), pts)
+    except (MapError, OSError) as e:
+        raise UsageError(str(e)) from None
+    print(f"wrote {len(pts)} points of {scene.name} to {args.out} (spacing {args.spacing} m, noise {args.noise} m)")
+    return 0
+
+
 def cmd_schema(args) -> int:
     from .server.models import api_schema_text
 
@@ -296,13 +435,23 @@ def cmd_config(args) -> int:
     return 0
 
 
+def _vehicle_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--vehicle", default="sim", help="sim (default) | mavlink (PX4 offboard, ArduPilot guided)")
+    p.add_argument(
+        "--connect", help="a real vehicle's link: udpin:0.0.0.0:14540, udpout:HOST:PORT, tcp:HOST:PORT, /dev/ttyX:BAUD"
+    )
+    p.add_argument("--camera", help="the FPV stream: rtsp://..., udp://..., http://.../fpv.mjpg, /dev/videoN")
+    p.add_argument("--camera-calibration", help="its intrinsics and camera-to-body extrinsics (YAML)")
+    p.add_argument("--map", help="fly on a scan: a point cloud (.ply, .pcd) or a mesh (.obj, .stl, .ply)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="vlmppi", description=__doc__.splitlines()[0])
     ap.add_argument("-v", "--verbose", action="store_true")
     sub = ap.add_subparsers(dest="cmd", required=True)
 
-    f = sub.add_parser("fly", help="fly one mode headless (MuJoCo, SimClock)")
-    _scene_args(f)
+    f = sub.add_parser("fly", help="fly one mode headless (MuJoCo, SimClock), or a real vehicle (--vehicle mavlink)")
+    _scene_args(f, default=None)
     f.add_argument("--mode", help="mode key or index 0-5 (default shortest), flown by MPPI alone")
     f.add_argument("--prompt", help="fly language-conditioned from this instruction")
     f.add_argument(
@@ -326,6 +475,9 @@ def build_parser() -> argparse.ArgumentParser:
         default=0.0,
         help="pace to this multiple of real time; 0 (default) flies as fast as the CPU allows",
     )
+    _vehicle_args(f)
+    f.add_argument("--takeoff", action="store_true", help="a real vehicle: arm and climb to the goal's altitude first")
+    f.add_argument("--no-land", action="store_true", help="a real vehicle: leave it holding at the end, not landing")
     f.set_defaults(fn=cmd_fly)
 
     g = sub.add_parser("ground", help="plan the candidates at the start, draw the overlay, ask the selector")
@@ -375,6 +527,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--modes", help="comma-separated subset of modes (keys or indices); default all six")
     t.add_argument("--json", action="store_true")
     t.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
+    t.add_argument("--map", help="plan on a scan (.ply, .pcd, .obj, .stl) instead of the scene's geoms")
     t.set_defaults(fn=cmd_table)
     e = sub.add_parser("eval", help="the paper's tables and figures, headless, into --out")
     _scene_args(e)
@@ -386,7 +539,36 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--selector", choices=["offline", "openai", "gemini"])
     e.add_argument("--json", action="store_true")
     e.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
+    e.add_argument("--map", help="plan on a scan (.ply, .pcd, .obj, .stl) instead of the scene's geoms")
     e.set_defaults(fn=cmd_eval)
+
+    sv2 = sub.add_parser(
+        "sim-vehicle", help="the MuJoCo quadrotor as a PX4-like MAVLink vehicle with an MJPEG FPV camera (real time)"
+    )
+    _scene_args(sv2)
+    sv2.add_argument(
+        "--mavlink",
+        default="udpout:127.0.0.1:14540",
+        help="where to speak MAVLink: udpout:HOST:PORT sends to a companion as PX4 SITL does; udpin:, tcpin: listen",
+    )
+    sv2.add_argument("--camera-port", type=int, default=8090, help="HTTP port of /fpv.mjpg and /status; 0: off")
+    sv2.add_argument("--fps", type=float, default=15.0, help="camera frames per second while someone watches")
+    sv2.add_argument(
+        "--param", action="append", default=[], metavar="NAME=VALUE", help="a PX4 parameter, e.g. COM_OF_LOSS_T=0.5"
+    )
+    sv2.add_argument(
+        "--refuse-offboard", action="store_true", help="fault: answer every switch to OFFBOARD with DENIED"
+    )
+    sv2.set_defaults(fn=cmd_sim_vehicle)
+
+    scn = sub.add_parser("scenes", help="the bundled scenes: list them, or export one as a scanned point cloud")
+    scn.add_argument("action", choices=["list", "export-cloud"])
+    scn.add_argument("scene", nargs="?", help="export-cloud: a bundled scene name or an MJCF path")
+    scn.add_argument("out", nargs="?", help="export-cloud: the cloud to write (.ply or .pcd)")
+    scn.add_argument("--spacing", type=float, default=0.03, help="about one point per spacing^2 of surface, metres")
+    scn.add_argument("--noise", type=float, default=0.01, help="Gaussian noise on every point, metres (std)")
+    scn.add_argument("--seed", type=int, default=0)
+    scn.set_defaults(fn=cmd_scenes)
 
     sc = sub.add_parser("schema", help="the JSON schema of the API messages (shared/api.schema.json)")
     sc.add_argument("--out")

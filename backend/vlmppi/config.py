@@ -56,6 +56,14 @@ class WorldConfig(BaseModel):
     padding_m: float = Field(0.5, ge=0, description="grid margin around the scene's geoms")
     cache_dir: Path = Field(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "vlmppi" / "esdf")
     scenes_dir: Path = REPO_ROOT / "scenes"
+    map_file: Path | None = Field(
+        None,
+        description="a scan to build the ESDF from instead of the scene's geoms: a point cloud (PLY, PCD) or a "
+        "mesh (OBJ, STL, PLY); `--map FILE`",
+    )
+    scan_sample_m: float = Field(
+        0.03, gt=0, le=0.2, description="a mesh's surfaces are sampled this densely before they are voxelised"
+    )
 
 
 class CollisionConfig(BaseModel):
@@ -210,6 +218,9 @@ class CameraConfig(BaseModel):
     near_m: float = Field(0.05, gt=0, description="delta_near: waypoints closer than this (z_c) are not drawn")
     shadows: bool = Field(False, description="render shadows (about 4x slower)")
     line_width_px: int = Field(4, ge=1, le=20, description="overlay polyline width")
+    max_age_s: float = Field(
+        1.0, gt=0, description="a streamed frame older than this is stale: the selector is not asked on it"
+    )
 
 
 class OfflineSelectorConfig(BaseModel):
@@ -260,6 +271,39 @@ class RecordConfig(BaseModel):
     jpeg_quality: int = Field(80, ge=10, le=100, description="query overlays encoded for the record")
 
 
+class SafetyConfig(BaseModel):
+    """The safety layer every vehicle is wrapped in (vehicle/safety.py)."""
+
+    odometry_max_age_s: float = Field(0.3, gt=0, description="odometry older than this: hold")
+    link_timeout_s: float = Field(1.0, gt=0, description="nothing heard from the vehicle this long: the link is lost")
+    link_lost_land_s: float = Field(
+        5.0, ge=0, description="after the link is lost: hold this long, then land and end the flight"
+    )
+    resume_after_s: float = Field(1.0, ge=0, description="a safety hold ends once its cause has been gone this long")
+    ceiling_m: float | None = Field(
+        None, description="highest altitude (world z) the drone may fly; None: the map's top less the margin"
+    )
+    geofence_margin_m: float = Field(0.3, ge=0, description="the fence keeps this far inside the map's bounds")
+    geofence_lookahead_s: float = Field(
+        0.5, gt=0, description="a velocity that would cross the fence within this time is refused (its outward part)"
+    )
+
+
+class MavlinkConfig(BaseModel):
+    """The MAVLink vehicle (PX4 offboard, ArduPilot guided) as a companion computer talks to it."""
+
+    setpoint_hz: float = Field(30.0, ge=20, le=100, description="velocity setpoints streamed this often")
+    command_max_age_s: float = Field(
+        0.5, gt=0, description="a loop command older than this is replaced by zero velocity (the loop stalled)"
+    )
+    connect_timeout_s: float = Field(20.0, gt=0, description="wait this long for a heartbeat and odometry")
+    ack_timeout_s: float = Field(1.0, gt=0, description="per attempt; a command is sent up to three times")
+    source_system: int = Field(1, ge=1, le=255, description="our MAVLink system id (the companion shares the drone's)")
+    source_component: int = Field(191, ge=1, le=255, description="MAV_COMP_ID_ONBOARD_COMPUTER")
+    takeoff_speed_mps: float = Field(0.6, gt=0, le=3, description="climb rate of `--takeoff`")
+    takeoff_timeout_s: float = Field(30.0, gt=0)
+
+
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="VLMPPI_", env_nested_delimiter="__", extra="forbid")
 
@@ -274,6 +318,8 @@ class Settings(BaseSettings):
     camera: CameraConfig = CameraConfig()
     grounding: GroundingConfig = GroundingConfig()
     record: RecordConfig = RecordConfig()
+    safety: SafetyConfig = SafetyConfig()
+    mavlink: MavlinkConfig = MavlinkConfig()
 
     @classmethod
     def settings_customise_sources(

@@ -14,31 +14,42 @@ from ..config import Settings
 from ..eval.metrics import flight_summary
 from ..modes import MODES
 from ..planning.ensemble import MppiEnsemble, heading_to_goal
-from ..sim.vehicle import MujocoVehicle
 from ..world.esdf import Esdf, load_or_build_esdf
 from ..world.scene import Scene, SceneError
 from .clock import SimClock, WallClock
 from .mission import FlightResult, MissionLoop
 from .recording import NullRecorder, open_recorder
+from .vehicles import make_vehicle
 
 
-def world_for(scene: Scene, settings: Settings) -> Esdf:
+def world_for(scene: Scene, settings: Settings, check: bool = True) -> Esdf:
+    """The ESDF the planner flies on: built from the scan `world.map_file` (--map) when one is given, else from
+    the scene's geoms; cached either way. ``check``: the mission's start and goal must be free."""
     w = settings.world
-    esdf = load_or_build_esdf(scene, w.voxel_m, w.padding_m, w.cache_dir)
-    check_mission(scene, esdf, settings.vehicle.radius_m)
+    if w.map_file is not None:
+        from ..world.scan import load_or_build_map
+
+        esdf = load_or_build_map(w.map_file, w.voxel_m, w.padding_m, w.cache_dir, w.scan_sample_m).esdf
+    else:
+        esdf = load_or_build_esdf(scene, w.voxel_m, w.padding_m, w.cache_dir)
+    if check:
+        check_mission(scene, esdf, settings.vehicle.radius_m)
     return esdf
 
 
-def check_mission(scene: Scene, esdf: Esdf, radius_m: float) -> None:
+def check_mission(scene: Scene, esdf: Esdf, radius_m: float, which: tuple[str, ...] = ("start", "goal")) -> None:
     """Start and goal must lie inside the map and in free space with room for the drone."""
     for what, p in (("start", scene.mission.start), ("goal", scene.mission.goal)):
+        if what not in which:
+            continue
         if not esdf.contains(p):
             raise SceneError(f"{what} {fmt(p)} is outside the map {fmt(esdf.lo)} .. {fmt(esdf.hi)}")
         d = float(esdf.query_np(p[None])[0])
         if d < radius_m:
             where = "inside an obstacle" if d < 0 else f"only {d:.2f} m from an obstacle"
             raise SceneError(f"{what} {fmt(p)} is {where}; the drone needs {radius_m:.2f} m of free space")
-    _ = scene.mission.n_long  # raises when start and goal coincide horizontally
+    if "start" in which:
+        _ = scene.mission.n_long  # raises when start and goal coincide horizontally
 
 
 def fmt(p) -> str:
@@ -67,12 +78,16 @@ def fly_mode(
     esdf: Esdf | None = None,
     record: bool | Path = True,
     time_scale: float = 0.0,
+    vehicle=None,
 ) -> Flight:
-    """time_scale > 0 paces the flight to that multiple of real time (WallClock); 0 flies as fast as it can."""
+    """time_scale > 0 paces the flight to that multiple of real time (WallClock); 0 flies as fast as it can.
+    ``vehicle``: a real one (runtime/vehicles.py), which runs in wall time and stays the caller's to close."""
     esdf = esdf or world_for(scene, settings)
-    recorder = recorder_for(settings, scene, record, {"mode": MODES[mode].key, "seed": seed})
+    meta = {"mode": MODES[mode].key, "seed": seed, **_vehicle_meta(vehicle)}
+    recorder = recorder_for(settings, scene, record, meta)
     yaw0 = heading_to_goal(scene.mission)
-    vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
+    own = vehicle is None
+    vehicle = vehicle if vehicle is not None else make_vehicle("sim", settings, scene, yaw=yaw0)
     planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, seed=seed)
     loop = MissionLoop(
         settings=settings,
@@ -82,11 +97,13 @@ def fly_mode(
         planner=planner,
         mode=mode,
         recorder=recorder,
-        clock=_clock(time_scale),
+        clock=_clock(time_scale) if own else SimClock(),
     )
     try:
         result = loop.run()
     finally:
+        if own:
+            vehicle.close()
         recorder.close()
     return Flight(result=result, summary=summarize(result, scene, esdf, settings), record=recorder.path)
 
@@ -101,8 +118,12 @@ def fly_language(
     always_render: bool = False,
     record: bool | Path = True,
     time_scale: float = 0.0,
+    vehicle=None,
+    camera=None,
 ) -> Flight:
-    """A language-conditioned flight: instructions [(t, text)] go to the selector at those sim times."""
+    """A language-conditioned flight: instructions [(t, text)] go to the selector at those sim times.
+    ``vehicle``: a real one (wall time, the caller's to close); ``camera``: a StreamCamera the selector's frames
+    come from instead of the sim's rendering."""
     from ..grounding.camera import PinholeCamera
     from ..grounding.scheduler import GroundingScheduler, check_instruction
     from ..grounding.selectors import make_selector
@@ -111,19 +132,21 @@ def fly_language(
         check_instruction(text, settings.grounding.instruction_max_chars)
     esdf = esdf or world_for(scene, settings)
     selector = selector or make_selector(settings)
-    recorder = recorder_for(
-        settings, scene, record, {"selector": selector.name, "seed": seed, "instructions": json.dumps(instructions)}
-    )
+    meta = {"selector": selector.name, "seed": seed, "instructions": json.dumps(instructions), **_vehicle_meta(vehicle)}
+    if camera is not None:
+        meta["camera"] = camera.source
+    recorder = recorder_for(settings, scene, record, meta)
     yaw0 = heading_to_goal(scene.mission)
-    vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
+    own = vehicle is None
+    vehicle = vehicle if vehicle is not None else make_vehicle("sim", settings, scene, yaw=yaw0)
     r = settings.vehicle.radius_m
     planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
     query_planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
     grounding = GroundingScheduler(
         settings.grounding,
         selector,
-        PinholeCamera.from_config(settings.camera),
-        sim_time=time_scale <= 0,
+        camera.camera if camera is not None else PinholeCamera.from_config(settings.camera),
+        sim_time=time_scale <= 0 and own,
         line_width=settings.camera.line_width_px,
         always_render=always_render,
     )
@@ -138,12 +161,14 @@ def fly_language(
         query_planner=query_planner,
         instructions=sorted(instructions),
         recorder=recorder,
-        clock=_clock(time_scale),
+        clock=_clock(time_scale) if own else SimClock(),
+        camera=camera,
     )
     try:
         result = loop.run()
     finally:
-        vehicle.close()
+        if own:
+            vehicle.close()
         recorder.close()
     summary = summarize(result, scene, esdf, settings)
     summary["modes"] = result.modes
@@ -152,6 +177,13 @@ def fly_language(
     summary["decisions"] = len(result.decisions)
     summary["final_mode"] = MODES[loop.mode].key
     return Flight(result=result, summary=summary, record=recorder.path)
+
+
+def _vehicle_meta(vehicle) -> dict:
+    if vehicle is None:
+        return {}
+    st = vehicle.status()
+    return {"vehicle": st.kind, "firmware": st.firmware}
 
 
 def _clock(time_scale: float):

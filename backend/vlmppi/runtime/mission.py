@@ -62,6 +62,7 @@ class MissionLoop:
     query_planner: MppiEnsemble | None = None  # plans the candidates shown to the selector
     instructions: list = field(default_factory=list)  # [(t, text)] given to the selector at sim time t
     recorder: object = field(default_factory=NullRecorder)  # the flight record (runtime/recording.py)
+    camera: object | None = None  # a streamed camera (grounding/stream.py); None: the vehicle renders its FPV
 
     def __post_init__(self):
         s = self.settings
@@ -88,6 +89,8 @@ class MissionLoop:
         self.enabled = [True] * len(MODES)  # modes on the selector's menu
         self.land_z = float(self.scene.bounds()[0][2]) + 0.15
         self.timeline: list[dict] = [{"t": 0.0, "key": MODES[self.mode].key, "source": self.mode_source}]
+        self.safety = self.vehicle if hasattr(self.vehicle, "assess") else None  # vehicle/safety.py
+        self._camera_stale = False
 
     @property
     def row(self) -> int:
@@ -106,9 +109,9 @@ class MissionLoop:
             self.timeline.append({"t": round(t, 3), "key": MODES[index].key, "source": source})
         self.mode, self.mode_source = index, source
 
-    def hold(self, st: VehicleState, why: str, kind: str = "selector") -> None:
+    def hold(self, st: VehicleState, why: str, kind: str = "selector", at: np.ndarray | None = None) -> None:
         if self.flight_state not in ("holding", "landing", "landed"):
-            self.hold_point, self._hold_yaw = st.p.copy(), st.yaw
+            self.hold_point, self._hold_yaw = (st.p.copy() if at is None else np.asarray(at, float)), st.yaw
             self.flight_state = "holding"
         if self.flight_state == "holding":
             self.hold_kind, self.hold_reason = kind, why
@@ -155,8 +158,43 @@ class MissionLoop:
         if g.due(st.t):
             self._query(st)
 
+    def _safety(self, st: VehicleState) -> None:
+        """Act on what the safety layer saw: hold (keeping a hold the operator or selector already has), resume
+        its own hold, or end the flight."""
+        for ev in self.safety.assess(st):
+            self.recorder.safety(ev)
+            if ev.action == "hold" and self.flight_state in ("waiting", "flying"):
+                self.hold(st, f"safety: {ev.reason}"[:300], kind="safety", at=self.safety.hold_point(st))
+            elif ev.action == "resume" and self.flight_state == "holding" and self.hold_kind == "safety":
+                self.resume()
+            elif ev.action == "end":
+                self.outcome = ev.outcome
+
+    def _fresh_frame(self, st: VehicleState):
+        """The streamed camera's newest frame, or None when it is older than camera.max_age_s (then the selector
+        is not asked: the candidates would be drawn on a view that is no longer there)."""
+        frame = self.camera.latest()
+        max_age = self.settings.camera.max_age_s
+        stale = frame is None or frame.age_s > max_age
+        if stale != self._camera_stale:
+            self._camera_stale = stale
+            why = (
+                f"camera stale ({self.camera.describe()}): the selector is not asked until a frame newer than "
+                f"{max_age:.1f} s arrives"
+                if stale
+                else "camera: fresh frames again"
+            )
+            if self.safety is not None:
+                self.safety.note(st.t, "camera", why)
+        return None if stale else frame
+
     def _query(self, st: VehicleState) -> None:
         g = self.grounding
+        frame = None
+        if self.camera is not None:
+            frame = self._fresh_frame(st)
+            if frame is None:
+                return  # still due: asked at the first plan tick with a fresh frame
         L = g.latency_estimate_s
         if self.flight_state in ("waiting", "holding"):
             x_pred = np.concatenate([self.hold_point, [0.0, 0.0, 0.0], [self._hold_yaw]])
@@ -179,10 +217,13 @@ class MissionLoop:
             n_long=m.n_long,
         )
         image = None
-        if (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):
+        if frame is not None:
+            image = frame.image
+        elif (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):
             image = self.vehicle.render_fpv()
         d = g.query(st.t, candidates, image, st.R, st.p, x_pred, self.mode)
-        self.recorder.query(d, g.last_frame)
+        extra = None if frame is None else {"camera": self.camera.source, "frame_age_s": round(frame.age_s, 3)}
+        self.recorder.query(d, g.last_frame, extra)
 
     # --- the loop -----------------------------------------------------------------------------------
 
@@ -204,6 +245,8 @@ class MissionLoop:
             if self.grounding is not None:
                 self._ground(st)
         if self.step_count % self.pid_every == 0:
+            if self.safety is not None:
+                self._safety(st)
             v_b, r = self.tracker.update(st.t, st.p, st.yaw, self.reference(), self.pid_every * self.dt_phys)
             self.vehicle.command(v_b, r)
             self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
@@ -216,6 +259,8 @@ class MissionLoop:
             self.outcome = "collision"
 
     def _check_end(self, st: VehicleState) -> None:
+        if self.outcome is not None:  # the safety layer ended it
+            return
         m = self.settings.mission
         slow = np.linalg.norm(st.v) < m.goal_speed_mps
         if self.flight_state == "flying" and np.linalg.norm(st.p - self.scene.mission.goal) < m.goal_radius_m and slow:
@@ -264,7 +309,20 @@ class MissionLoop:
             "instruction": g.instruction if g is not None else None,
             "planner_ms": round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
             "selector": selector,
+            **self._vehicle_telemetry(),
         }
+
+    def _vehicle_telemetry(self) -> dict:
+        """The vehicle's status, the safety layer's state and the streamed camera's, for the console's vehicle
+        panel and the record (kept out of the fields every telemetry consumer needs)."""
+        from dataclasses import asdict
+
+        out = {"vehicle": asdict(self.vehicle.status())}
+        if self.safety is not None:
+            out["safety"] = self.safety.summary()
+        if self.camera is not None:
+            out["camera"] = self.camera.status()
+        return out
 
     def finish(self, if_unfinished: str = "aborted") -> FlightResult:
         """The flight's result; closes the selector and the record. A flight stopped before it ended (reset,

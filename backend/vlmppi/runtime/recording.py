@@ -46,6 +46,7 @@ TOPICS = {
     "/selector/image": "foxglove.CompressedImage: the image sent with each query (JPEG)",
     "/selector/answer": "json: each answer: index, reason, latency, outcome",
     "/operator/command": "json: every operator command and its result",
+    "/safety": "json: every action of the safety layer (hold, resume, refuse, land, end) with its cause and reason",
     "/log": "foxglove.Log: mode switches, holds, commands, the outcome",
 }
 TELEMETRY_FIELDS = (
@@ -185,6 +186,7 @@ class FlightRecorder:
             ),
             "/selector/answer": json_channel("/selector/answer", "vlmppi.SelectorAnswer", ("t_query", "outcome")),
             "/operator/command": json_channel("/operator/command", "vlmppi.OperatorCommand", ("t", "command", "ok")),
+            "/safety": json_channel("/safety", "vlmppi.SafetyEvent", ("t", "action", "cause", "reason")),
             "/scene": fc.SceneUpdateChannel("/scene", context=ctx),
             "/candidates": fc.SceneUpdateChannel("/candidates", context=ctx),
             "/tf": fc.FrameTransformChannel("/tf", context=ctx),
@@ -415,8 +417,16 @@ class FlightRecorder:
         )
 
     @_safe
-    def query(self, decision, frame) -> None:
-        """A query as it is sent: the prompt, the menu, the image (when one was drawn)."""
+    def safety(self, event) -> None:
+        """One safety action (vehicle/safety.py SafetyEvent): its own channel and the event log."""
+        d = event.as_dict()
+        self._log("/safety", d, d["t"])
+        self._event(d["t"], f"safety {d['action']} ({d['cause']}): {d['reason']}", warn=d["action"] != "resume")
+
+    @_safe
+    def query(self, decision, frame, extra: dict | None = None) -> None:
+        """A query as it is sent: the prompt, the menu, the image (when one was drawn); ``extra``: where the
+        image came from (a streamed camera and the frame's age)."""
         from foxglove import messages as fm
 
         t = decision.t_query
@@ -438,6 +448,7 @@ class FlightRecorder:
                 "predicted_state": decision.predicted_state,
                 "image_sent": frame is not None and frame.jpeg is not None,
                 "image_bytes": len(jpeg) if jpeg else 0,
+                **(extra or {}),
             },
             t,
         )

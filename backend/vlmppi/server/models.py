@@ -7,7 +7,20 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 Vec3 = tuple[float, float, float]
-FlightState = Literal["idle", "waiting", "flying", "holding", "landing", "landed", "goal", "collision", "timeout"]
+FlightState = Literal[
+    "idle",
+    "waiting",
+    "flying",
+    "holding",
+    "landing",
+    "landed",
+    "goal",
+    "collision",
+    "timeout",
+    "link_lost",
+    "odometry_lost",
+    "emergency_stop",
+]
 
 
 class Health(BaseModel):

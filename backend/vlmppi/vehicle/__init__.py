@@ -1,5 +1,5 @@
-"""The Vehicle interface the loop talks to; the MuJoCo vehicle is one implementation."""
+"""The Vehicle interface the loop talks to; the MuJoCo vehicle is one implementation, MAVLink another."""
 
-from .base import Vehicle, VehicleState
+from .base import RealVehicle, Vehicle, VehicleError, VehicleState, VehicleStatus
 
-__all__ = ["Vehicle", "VehicleState"]
+__all__ = ["RealVehicle", "Vehicle", "VehicleError", "VehicleState", "VehicleStatus"]

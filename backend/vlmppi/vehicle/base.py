@@ -55,3 +55,30 @@ class Vehicle(Protocol):
     def status(self) -> VehicleStatus: ...
 
     def close(self) -> None: ...
+
+
+class RealVehicle(Vehicle, Protocol):
+    """A vehicle with motors an operator answers for: the actions the loop never takes by itself.
+
+    Each raises ``VehicleError`` with the autopilot's reason when it is refused. The time a real vehicle's
+    ``state().t`` gives is its odometry's (the autopilot's clock), and ``advance(dt)`` waits in wall time.
+    Optional, where the autopilot has it: ``resume()`` leaves a hold the safety layer asked for and takes
+    commands again (a mode the pilot chose is never overridden)."""
+
+    def arm(self) -> None: ...
+
+    def takeoff(self, z_m: float) -> None:
+        """Climb to world altitude z_m where the vehicle is (armed first); returns once the climb has begun."""
+
+    def hold(self) -> None:
+        """The autopilot's own position hold (our setpoints stop mattering)."""
+
+    def land(self) -> None:
+        """The autopilot's land mode: descend where it is, touch down, disarm."""
+
+    def emergency_stop(self) -> None:
+        """Disarm now, in the air too: the motors stop and the drone falls."""
+
+
+class VehicleError(RuntimeError):
+    """A vehicle action refused or failed (no link, the autopilot said no): the message says why."""

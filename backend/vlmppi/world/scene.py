@@ -56,6 +56,7 @@ class Scene:
     mission: Mission
     geoms: list[StaticGeom] = field(default_factory=list)
     notes: str = ""
+    extent: tuple[np.ndarray, np.ndarray] | None = None  # a map's bounds when the world is a scan, not geoms
 
     @property
     def content_hash(self) -> str:
@@ -71,8 +72,8 @@ class Scene:
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Axis-aligned bounds of the finite geoms (planes are infinite and excluded)."""
-        lo = np.full(3, np.inf)
-        hi = np.full(3, -np.inf)
+        lo = np.full(3, np.inf) if self.extent is None else np.array(self.extent[0], dtype=float)
+        hi = np.full(3, -np.inf) if self.extent is None else np.array(self.extent[1], dtype=float)
         for g in self.geoms:
             if g.type == mujoco.mjtGeom.mjGEOM_PLANE:
                 continue

@@ -1,0 +1,130 @@
+"""A headless flight of a real vehicle (`vlmppi fly --vehicle mavlink ...`): connect, optionally arm and take off
+to the goal's altitude, fly the mission from where the drone is, then hand it to the autopilot's land.
+
+The mission loop is the sim's: the vehicle's clock is its odometry's, and ``advance`` waits in wall time.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+import time
+
+from ..config import Settings
+from ..vehicle.base import VehicleError
+from ..world.scene import Scene, SceneError
+from .flight import Flight, check_mission, fly_language, fly_mode, world_for
+from .vehicles import make_camera, make_vehicle, with_start
+
+log = logging.getLogger(__name__)
+
+
+def say(text: str) -> None:
+    print(f"vlmppi fly: {text}", file=sys.stderr, flush=True)
+
+
+def fly_real(
+    settings: Settings,
+    scene: Scene,
+    kind: str,
+    connect: str,
+    *,
+    mode: int | None = None,
+    instructions: list | None = None,
+    selector=None,
+    camera_source: str | None = None,
+    calibration=None,
+    takeoff: bool = False,
+    land: bool = True,
+    seed: int = 0,
+) -> Flight:
+    esdf = world_for(scene, settings, check=False)
+    r = settings.vehicle.radius_m
+    check_mission(scene, esdf, r, which=("goal",))  # before anything moves
+    camera, _ = make_camera(settings, camera_source, calibration)
+    vehicle = None
+    try:
+        say(f"connecting to {connect} ...")
+        vehicle = make_vehicle(kind, settings, scene, connect=connect)
+        st0 = vehicle.status()
+        say(f"connected: {st0.firmware or st0.kind}, {st0.autopilot_mode}, {'armed' if st0.armed else 'disarmed'}")
+        goal_z = float(scene.mission.goal[2])
+        if takeoff:
+            vehicle.arm()
+            say(f"armed; taking off to {goal_z:.2f} m")
+            vehicle.takeoff(goal_z)
+            _wait_climb(vehicle, goal_z, settings.mavlink.takeoff_timeout_s)
+        else:
+            st = vehicle.status()
+            if not st.armed:
+                raise VehicleError("the vehicle is disarmed: arm it and take off first (or pass --takeoff)")
+            if hasattr(vehicle, "start_offboard"):
+                vehicle.start_offboard()
+        if camera is not None:
+            _wait_camera(camera, settings.camera.max_age_s)
+        here = vehicle.state().p
+        flown = with_start(scene, here)
+        check_mission(flown, esdf, r, which=("start",))
+        vehicle.restart_clock()
+        say(f"flying from ({here[0]:.2f}, {here[1]:.2f}, {here[2]:.2f})")
+        if instructions is not None:
+            flight = fly_language(
+                settings, flown, instructions, selector=selector, seed=seed, esdf=esdf, vehicle=vehicle, camera=camera
+            )
+        else:
+            flight = fly_mode(settings, flown, mode or 0, seed=seed, esdf=esdf, vehicle=vehicle)
+        outcome = flight.result.outcome
+        say(f"the flight ended: {outcome}")
+        if land and outcome not in ("emergency_stop", "link_lost", "odometry_lost"):
+            try:
+                vehicle.land()
+                say("the autopilot lands the drone")
+            except VehicleError as e:
+                say(f"landing refused: {e}; the drone is the pilot's now")
+        flight.summary["vehicle"] = kind
+        return flight
+    except SceneError:
+        _safe_end(vehicle, land)
+        raise
+    except VehicleError:
+        _safe_end(vehicle, land)
+        raise
+    finally:
+        if camera is not None:
+            camera.close()
+        if vehicle is not None:
+            vehicle.close()
+
+
+def _wait_climb(vehicle, z_m: float, timeout_s: float) -> None:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if vehicle.takeoff_reached(z_m):
+            return
+        if not vehicle.status().link_ok:
+            raise VehicleError("link lost during the take-off")
+        time.sleep(0.05)
+    raise VehicleError(f"the take-off did not reach {z_m:.2f} m within {timeout_s:.0f} s")
+
+
+def _wait_camera(camera, max_age_s: float, timeout_s: float = 20.0) -> None:
+    """Give a stream that is still connecting its chance (a dead one is reported and flown without)."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        f = camera.latest()
+        if f is not None and f.age_s <= max_age_s:
+            return
+        time.sleep(0.1)
+    say(f"camera {camera.describe()}: flying on; the selector is not asked until frames arrive")
+
+
+def _safe_end(vehicle, land: bool) -> None:
+    """Something went wrong before or after the loop: leave an armed drone to the autopilot's land."""
+    if vehicle is None:
+        return
+    try:
+        if vehicle.status().armed and land and vehicle.state().p is not None:
+            vehicle.land()
+            say("the autopilot lands the drone")
+    except Exception as e:
+        say(f"could not hand the drone to the autopilot's land: {e}")

@@ -1,0 +1,135 @@
+"""Which vehicle a flight flies, its map and its camera: `--vehicle KIND --connect URL --map FILE --camera URL`.
+
+``VEHICLE_KINDS`` maps a kind to its factory ``(settings, scene, connect, yaw) -> Vehicle``; every vehicle comes
+back wrapped in the safety layer with the geofence of its map. Another kind (Betaflight over MSP, its SITL)
+adds one entry with ``register_vehicle``.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ..config import Settings
+from ..vehicle.base import VehicleError
+from ..vehicle.safety import Geofence, SafetyLayer
+from ..world.scene import Mission, Scene
+
+log = logging.getLogger(__name__)
+
+
+def _sim(settings: Settings, scene: Scene, connect: str | None = None, yaw: float = 0.0):
+    from ..sim.vehicle import MujocoVehicle
+
+    if connect:
+        raise VehicleError("--connect is for a real vehicle; the sim vehicle runs in this process")
+    return MujocoVehicle(scene, settings, yaw=yaw)
+
+
+def _mavlink(settings: Settings, scene: Scene, connect: str | None = None, yaw: float = 0.0):
+    from ..vehicle.mavlink import MavlinkVehicle
+
+    if not connect:
+        raise VehicleError(
+            "--vehicle mavlink needs --connect URL: udpin:0.0.0.0:14540 (a companion listening for PX4), "
+            "udpout:HOST:PORT, tcp:HOST:PORT or /dev/ttyX:BAUD"
+        )
+    v = MavlinkVehicle(connect, settings.mavlink, link_timeout_s=settings.safety.link_timeout_s)
+    try:
+        return v.connect()
+    except Exception:
+        v.close()
+        raise
+
+
+VEHICLE_KINDS: dict[str, Callable] = {"sim": _sim, "mavlink": _mavlink}
+
+
+def register_vehicle(kind: str, factory: Callable) -> None:
+    VEHICLE_KINDS[kind] = factory
+
+
+def is_real(kind: str) -> bool:
+    """A vehicle in wall time with an autopilot to arm (every kind but the in-process sim)."""
+    return kind != "sim"
+
+
+def make_vehicle(kind: str, settings: Settings, scene: Scene, connect: str | None = None, yaw: float = 0.0):
+    """The vehicle of ``kind``, connected, inside the safety layer with the map's geofence."""
+    factory = VEHICLE_KINDS.get(kind)
+    if factory is None:
+        raise VehicleError(f"unknown vehicle {kind!r}; known: {', '.join(VEHICLE_KINDS)}")
+    return SafetyLayer(
+        factory(settings, scene, connect=connect, yaw=yaw), settings.safety, geofence_for(scene, settings)
+    )
+
+
+# --- the map ------------------------------------------------------------------------------------------------
+
+
+def map_bounds(scene: Scene, settings: Settings) -> tuple[np.ndarray, np.ndarray]:
+    """The bounds of what the planner flies on: the scan's points with --map, else the scene's geoms."""
+    w = settings.world
+    if w.map_file is not None:
+        from ..world.scan import load_or_build_map
+
+        m = load_or_build_map(w.map_file, w.voxel_m, w.padding_m, w.cache_dir, w.scan_sample_m)
+        return np.asarray(m.lo), np.asarray(m.hi)
+    return scene.bounds()
+
+
+def geofence_for(scene: Scene, settings: Settings) -> Geofence:
+    lo, hi = map_bounds(scene, settings)
+    s = settings.safety
+    try:
+        return Geofence.from_bounds(lo, hi, s.geofence_margin_m, s.ceiling_m)
+    except ValueError as e:
+        raise VehicleError(str(e)) from None
+
+
+def map_scene(path: Path, settings: Settings, start, goal) -> Scene:
+    """A world that is only a scan (a real vehicle with --map and no MJCF): no geoms, the scan's bounds."""
+    from ..world.scan import load_or_build_map
+
+    w = settings.world
+    m = load_or_build_map(path, w.voxel_m, w.padding_m, w.cache_dir, w.scan_sample_m)
+    return Scene(
+        name=Path(path).stem,
+        path=Path(path).resolve(),
+        mission=Mission(start=np.asarray(start, dtype=float), goal=np.asarray(goal, dtype=float)),
+        geoms=[],
+        notes=f"a scan: {m.n_points} points",
+        extent=(np.asarray(m.lo), np.asarray(m.hi)),
+    )
+
+
+def with_start(scene: Scene, start) -> Scene:
+    """The scene with the mission starting where the vehicle is (a real vehicle starts where it stands)."""
+    from dataclasses import replace
+
+    return replace(scene, mission=Mission(start=np.asarray(start, dtype=float), goal=scene.mission.goal))
+
+
+# --- the camera ----------------------------------------------------------------------------------------------
+
+
+def make_camera(settings: Settings, source: str | None, calibration: Path | None = None):
+    """(the StreamCamera or None, the PinholeCamera the overlay projects with). Without a calibration file the
+    stream is taken to match `camera.*` (as the sim-vehicle's does)."""
+    from ..grounding.camera import PinholeCamera
+
+    if calibration is not None:
+        from ..grounding.stream import load_calibration
+
+        cfg, pinhole, dist = load_calibration(calibration, settings.camera)
+        settings.camera = cfg  # the record's calibration and the overlay follow the file
+    else:
+        pinhole, dist = PinholeCamera.from_config(settings.camera), None
+    if not source:
+        return None, pinhole
+    from ..grounding.stream import StreamCamera
+
+    return StreamCamera(source, pinhole, dist), pinhole
