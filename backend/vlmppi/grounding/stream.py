@@ -122,10 +122,12 @@ class StreamCamera:
         import cv2
 
         src = self.source
+        # bounded waits, so a dead stream is noticed and close() is never stuck behind a read
+        params = [cv2.CAP_PROP_OPEN_TIMEOUT_MSEC, 5000, cv2.CAP_PROP_READ_TIMEOUT_MSEC, 2000]
         if src.startswith("/dev/video") and src[len("/dev/video") :].isdigit():
-            cap = cv2.VideoCapture(int(src[len("/dev/video") :]), cv2.CAP_V4L2)
+            cap = cv2.VideoCapture(int(src[len("/dev/video") :]), cv2.CAP_V4L2, params)
         else:
-            cap = cv2.VideoCapture(src, cv2.CAP_FFMPEG)
+            cap = cv2.VideoCapture(src, cv2.CAP_FFMPEG, params)
         try:
             cap.set(cv2.CAP_PROP_BUFFERSIZE, 1)  # keep the driver's queue short: the newest frame matters
         except Exception:
@@ -217,3 +219,5 @@ class StreamCamera:
 
     def close(self) -> None:
         self._stop.set()
+        if self._thread.is_alive() and self._thread is not threading.current_thread():
+            self._thread.join(timeout=5.0)  # a capture torn down mid-read aborts the process

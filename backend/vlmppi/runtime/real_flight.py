@@ -14,7 +14,7 @@ from ..config import Settings
 from ..vehicle.base import VehicleError
 from ..world.scene import Scene, SceneError
 from .flight import Flight, check_mission, fly_language, fly_mode, world_for
-from .vehicles import make_camera, make_vehicle, with_start
+from .vehicles import geofence_for, make_camera, make_vehicle, with_start
 
 log = logging.getLogger(__name__)
 
@@ -41,6 +41,9 @@ def fly_real(
     esdf = world_for(scene, settings, check=False)
     r = settings.vehicle.radius_m
     check_mission(scene, esdf, r, which=("goal",))  # before anything moves
+    why = geofence_for(scene, settings).why_outside(scene.mission.goal)
+    if why:
+        raise VehicleError(f"the goal is outside the geofence: {why}")
     camera, _ = make_camera(settings, camera_source, calibration)
     vehicle = None
     try:

@@ -159,9 +159,9 @@ class SimAutopilot:
             return 0, ""
         if name == "OFFBOARD":
             if self.refuse_offboard:
-                return 2, "Switching to Offboard denied: offboard control is disabled on this vehicle"
+                return 2, "Offboard denied: disabled on this vehicle"
             if not self._offboard_signal():
-                return 1, "Switching to Offboard is currently not available: no offboard setpoints"
+                return 1, "Offboard not available: no setpoints yet"
             self.mode = "OFFBOARD"
             self.failsafe = None
             return 0, ""
@@ -182,6 +182,8 @@ class SimAutopilot:
         self.mode = "AUTO.LAND"
         self._hold_here()
         self.say(6, "Landing at current position")
+        if self.landed and self._landed_since is None:
+            self._landed_since = self.t  # already down: disarm after COM_DISARM_LAND
         return 0, ""
 
     def takeoff(self, altitude_above_floor: float | None) -> tuple[int, str]:

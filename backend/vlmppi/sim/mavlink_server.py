@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import math
+import threading
 import time
 
 import numpy as np
@@ -102,6 +103,9 @@ class SimVehicleServer:
         self._frozen = None  # the odometry sample a frozen estimator keeps sending
         self._stop = False
         self._next_frame = 0.0
+        self._render_thread: threading.Thread | None = None
+        self._pose_cond = threading.Condition()
+        self._pose = None
         self.messages_in = 0
 
     @staticmethod
@@ -143,6 +147,11 @@ class SimVehicleServer:
                 self._render()
                 time.sleep(0.001)
         finally:
+            self._stop = True
+            if self._render_thread is not None:
+                with self._pose_cond:
+                    self._pose_cond.notify_all()
+                self._render_thread.join(timeout=2.0)
             if self.camera is not None:
                 self.camera.stop()
             self.vehicle.close()
@@ -152,15 +161,46 @@ class SimVehicleServer:
                 pass
 
     def _render(self) -> None:
+        """Hand the pose to the render thread when a frame is due (rendering and encoding take tens of ms: on
+        this thread they would gap the odometry stream)."""
         if self.camera is None or self.frames.watchers <= 0 or self.camera.faults["camera"] != "ok":
             return
         now = time.monotonic()
         if now < self._next_frame:
             return
         self._next_frame = max(self._next_frame + 1.0 / self.fps, now - 1.0 / self.fps)
-        from ..grounding.overlay import encode_jpeg
+        if self._render_thread is None:
+            self._render_thread = threading.Thread(target=self._render_loop, name="fpv-render", daemon=True)
+            self._render_thread.start()
+        with self._pose_cond:
+            self._pose = (self.vehicle.data.qpos.copy(), self.vehicle.data.time)
+            self._pose_cond.notify()
 
-        self.frames.put(encode_jpeg(self.vehicle.render_fpv(), 85))
+    def _render_loop(self) -> None:
+        import mujoco
+
+        from ..grounding.overlay import encode_jpeg
+        from .quadrotor import DRONE_PREFIX
+        from .render import FpvRenderer
+
+        model = self.vehicle.model
+        data = mujoco.MjData(model)
+        c = self.settings.camera
+        renderer = FpvRenderer(model, DRONE_PREFIX + "fpv", c.width, c.height, c.shadows)
+        try:
+            while not self._stop:
+                with self._pose_cond:
+                    self._pose_cond.wait_for(lambda: self._pose is not None or self._stop, timeout=0.5)
+                    pose, self._pose = self._pose, None
+                if pose is None:
+                    continue
+                data.qpos[:] = pose[0]
+                data.time = pose[1]
+                mujoco.mj_kinematics(model, data)
+                mujoco.mj_camlight(model, data)
+                self.frames.put(encode_jpeg(renderer.render(data), 85))
+        finally:
+            renderer.close()
 
     # --- receiving ----------------------------------------------------------------------------------
 
@@ -257,9 +297,10 @@ class SimVehicleServer:
             result = 0 if self._send_one(which) else 3
         elif cmd == mavlink.MAV_CMD_GET_HOME_POSITION:
             result = 0 if self._send_one(mavlink.MAVLINK_MSG_ID_HOME_POSITION) else 4
-        self.conn.mav.command_ack_send(cmd, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
-        if text:
+        if text:  # the reason first, as PX4's commander logs it before it acknowledges
             ap.say(4 if result else 6, text)
+            self._texts()
+        self.conn.mav.command_ack_send(cmd, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
         if result:
             log.info("sim-vehicle: refused command %s: %s", cmd, text or result)
 

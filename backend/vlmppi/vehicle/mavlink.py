@@ -93,7 +93,8 @@ class MavlinkVehicle:
         self.firmware = ""
         self.messages: collections.deque = collections.deque(maxlen=50)  # (time, severity, text)
         self._crash: str | None = None
-        self._setpoint = None  # ("velocity", v_w, yaw_rate, t) | ("position", p_w, yaw, v_ff_w) | None
+        self._setpoint_value = None  # ("velocity", v_w, yaw_rate, t) | ("position", p_w, yaw, v_ff_w) | None
+        self._stream_since: float | None = None  # when the setpoint stream began
         self._climb = None  # (z_target, speed) while taking off
         self._stale_command = False
         self._hold_requested = False
@@ -265,6 +266,18 @@ class MavlinkVehicle:
 
     # --- the writer -------------------------------------------------------------------------------
 
+    @property
+    def _setpoint(self):
+        return self._setpoint_value
+
+    @_setpoint.setter
+    def _setpoint(self, value) -> None:
+        if value is None:
+            self._stream_since = None
+        elif self._setpoint_value is None:
+            self._stream_since = self._now()
+        self._setpoint_value = value
+
     def _write_loop(self) -> None:
         period = 1.0 / self.cfg.setpoint_hz
         next_hb = 0.0
@@ -393,7 +406,14 @@ class MavlinkVehicle:
         since = self._now()
         result = self._command(command, *params)
         if result != mavlink.MAV_RESULT_ACCEPTED:
-            said = [text for t, _, text in list(self.messages) if t >= since - 0.5]
+            deadline = self._now() + 0.3  # the autopilot's reason (a STATUSTEXT) may trail its answer
+
+            def warnings():
+                return [text for t, sev, text in list(self.messages) if t >= since - 0.5 and sev <= 4]
+
+            while not warnings() and self._now() < deadline:
+                time.sleep(0.02)
+            said = warnings()
             extra = f" ({'; '.join(said[-2:])})" if said else ""
             raise VehicleError(f"the autopilot refused {what}: {RESULTS.get(result, result)}{extra}")
 
@@ -441,9 +461,18 @@ class MavlinkVehicle:
         """Stream a hold-here setpoint first (PX4 refuses offboard without a stream), then switch."""
         if self._setpoint is None:
             self._hold_here_setpoint()
-            time.sleep(max(0.5, 10.0 / self.cfg.setpoint_hz))
+        warm = max(0.5, 10.0 / self.cfg.setpoint_hz)  # PX4 wants a stream, not one setpoint, before it switches
+        left = (self._stream_since or self._now()) + warm - self._now()
+        if left > 0:
+            time.sleep(left)
         if self.mode != self.offboard_mode:
-            self._set_mode(self.offboard_mode)
+            try:
+                self._set_mode(self.offboard_mode)
+            except VehicleError as e:
+                if "TEMPORARILY_REJECTED" not in str(e):
+                    raise
+                time.sleep(warm)  # once more: the stream may have only just reached the autopilot
+                self._set_mode(self.offboard_mode)
         self._hold_requested = False
 
     # --- RealVehicle ------------------------------------------------------------------------------
