@@ -30,6 +30,10 @@ world:
   voxel_m: 0.1
   # grid margin around the scene's geoms
   padding_m: 0.5
+  # a scan to build the ESDF from instead of the scene's geoms: a point cloud (PLY, PCD) or a mesh (OBJ, STL, PLY); `--map FILE`
+  map_file: null
+  # a mesh's surfaces are sampled this densely before they are voxelised
+  scan_sample_m: 0.03
 planning:
   # torch device; 'auto' takes cuda when present
   device: cpu
@@ -170,6 +174,8 @@ camera:
   shadows: false
   # overlay polyline width
   line_width_px: 4
+  # a streamed frame older than this is stale: the selector is not asked on it
+  max_age_s: 1.0
 grounding:
   selector: offline
   # a selector answer later than this is a failure
@@ -211,3 +217,34 @@ record:
   flush_s: 1.0
   # query overlays encoded for the record
   jpeg_quality: 80
+safety:
+  # odometry older than this: hold
+  odometry_max_age_s: 0.3
+  # nothing heard from the vehicle this long: the link is lost
+  link_timeout_s: 1.0
+  # after the link is lost: hold this long, then land and end the flight
+  link_lost_land_s: 5.0
+  # a safety hold ends once its cause has been gone this long
+  resume_after_s: 1.0
+  # highest altitude (world z) the drone may fly; None: the map's top less the margin
+  ceiling_m: null
+  # the fence keeps this far inside the map's bounds
+  geofence_margin_m: 0.3
+  # a velocity that would cross the fence within this time is refused (its outward part)
+  geofence_lookahead_s: 0.5
+mavlink:
+  # velocity setpoints streamed this often
+  setpoint_hz: 30.0
+  # a loop command older than this is replaced by zero velocity (the loop stalled)
+  command_max_age_s: 0.5
+  # wait this long for a heartbeat and odometry
+  connect_timeout_s: 20.0
+  # per attempt; a command is sent up to three times
+  ack_timeout_s: 1.0
+  # our MAVLink system id (the companion shares the drone's)
+  source_system: 1
+  # MAV_COMP_ID_ONBOARD_COMPUTER
+  source_component: 191
+  # climb rate of `--takeoff`
+  takeoff_speed_mps: 0.6
+  takeoff_timeout_s: 30.0

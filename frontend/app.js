@@ -92,17 +92,63 @@ function update(s) {
     b.classList.toggle("disabled-mode", !!c && !c.enabled);
   }
   $("auto").classList.toggle("active", s.mode_source !== "lock");
+  updateVehicle(s);
   if (replay) { updateReplay(s.replay); return; }
-  const flying = !["idle", "goal", "collision", "timeout", "landed"].includes(s.flight_state);
+  const flying = !["idle", "goal", "collision", "timeout", "landed", "link_lost", "odometry_lost", "emergency_stop"].includes(s.flight_state);
   $("start").disabled = flying;
   $("resume").disabled = s.flight_state !== "holding";
   $("land").disabled = !flying;
   $("hold").disabled = !flying;
 }
 
+// --- the vehicle panel: link, arming, autopilot, battery; Arm, Take off and Emergency stop (the last two confirm)
+
+function age(x) { return x === null || x === undefined ? "—" : Number(x).toFixed(2) + " s"; }
+
+function updateVehicle(s) {
+  const v = s.vehicle;
+  const real = !!v && v.kind !== "sim";
+  $("veh-kind").textContent = v ? v.kind : "—";
+  $("veh-firmware").textContent = v && v.firmware ? v.firmware : "";
+  const link = $("veh-link");
+  if (!v || v.heartbeat_age_s === null) { link.textContent = real ? "—" : "in process"; link.dataset.ok = "true"; }
+  else {
+    link.textContent = (v.link_ok ? "ok" : "LOST") + " · hb " + age(v.heartbeat_age_s) + " · " + (v.message_rate_hz || 0).toFixed(0) + " msg/s";
+    link.dataset.ok = String(v.link_ok);
+  }
+  $("veh-armed").textContent = v ? (v.armed ? "ARMED" : "disarmed") : "—";
+  $("veh-mode").textContent = v && v.autopilot_mode ? v.autopilot_mode + (v.flags.length ? " · " + v.flags.join(", ") : "") : "—";
+  $("veh-battery").textContent = v && v.battery_v !== null ? v.battery_v.toFixed(2) + " V" + (v.battery_pct !== null ? " · " + v.battery_pct.toFixed(0) + " %" : "") : "—";
+  $("veh-odom").textContent = v ? age(v.odometry_age_s) : "—";
+  const c = s.camera;
+  $("veh-camera").textContent = c ? c.status + " · " + age(c.age_s) + " · " + c.fps.toFixed(0) + " fps" : (real ? "none" : "rendered");
+  const sf = s.safety;
+  const el = $("veh-safety");
+  el.dataset.state = sf ? sf.state : "ok";
+  const lastEv = sf && sf.events.length ? sf.events[sf.events.length - 1] : null;
+  el.textContent = !sf ? "—" : (sf.state === "ok" ? "ok" : sf.state + ": " + sf.reason) + (lastEv && sf.state === "ok" ? " · last: " + lastEv.reason : "");
+  if (replay) return;
+  const flying = !["idle", "goal", "collision", "timeout", "landed", "link_lost", "odometry_lost", "emergency_stop"].includes(s.flight_state);
+  $("arm").disabled = !real || (v && v.armed);
+  $("takeoff").disabled = !real || !(v && v.armed) || flying;
+  $("estop").disabled = !real || !(v && v.armed);
+}
+
+let pending = null;  // the guarded action waiting for Confirm
+
+function guarded(text, action) {
+  pending = action;
+  $("confirm-text").textContent = text;
+  $("confirm").hidden = false;
+  clearTimeout(guarded.timer);
+  guarded.timer = setTimeout(cancelConfirm, 8000);  // an unanswered question goes away
+}
+
+function cancelConfirm() { pending = null; $("confirm").hidden = true; }
+
 // --- replay: a timeline instead of the controls ---------------------------------------------------------
 
-const CONTROLS = ["hold", "start", "resume", "land", "reset", "auto", "instruction"];
+const CONTROLS = ["hold", "start", "resume", "land", "reset", "auto", "instruction", "arm", "takeoff", "estop"];
 
 function enterReplay(file) {
   replay = { reason: `Replay of ${file}: controls are disabled — this is a recorded flight (run vlmppi serve to fly)` };
@@ -218,6 +264,16 @@ async function init() {
   $("reset").onclick = () => control("POST", "/api/mission/reset");
   $("land").onclick = () => control("POST", "/api/mission/land");
   $("auto").onclick = () => control("POST", "/api/mode", { mode: null });
+  $("arm").onclick = () => control("POST", "/api/vehicle/arm");
+  $("takeoff").onclick = () => {
+    const z = last && last.goal ? last.goal[2] : null;
+    guarded(`Take off and climb to ${z !== null ? z.toFixed(2) + " m" : "the goal's altitude"}?`,
+      () => control("POST", "/api/vehicle/takeoff", { confirm: true }));
+  };
+  $("estop").onclick = () => guarded("EMERGENCY STOP: the motors stop now and the drone falls. Stop them?",
+    () => control("POST", "/api/vehicle/emergency-stop", { confirm: true }));
+  $("confirm-yes").onclick = () => { const a = pending; cancelConfirm(); if (a) a(); };
+  $("confirm-no").onclick = cancelConfirm;
   $("fpv").onerror = () => setTimeout(() => { $("fpv").src = "/stream/fpv?" + Date.now(); }, 1000);
   connect();
   setInterval(refreshDecisions, 1500);

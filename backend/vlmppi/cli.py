@@ -185,11 +185,18 @@ def cmd_ground(args) -> int:
 def cmd_serve(args) -> int:
     from .config import Settings
     from .grounding.selectors import SelectorError
+    from .grounding.stream import CalibrationError
     from .runtime.service import MissionService
+    from .runtime.vehicles import is_real
     from .server.app import create_app, is_loopback
+    from .vehicle.base import VehicleError
 
     settings = Settings()
     _apply_args(settings, args)
+    if not is_real(args.vehicle) and (args.connect or args.camera):
+        raise UsageError("--connect and --camera are for a real vehicle (--vehicle mavlink)")
+    if args.scene is None and not (is_real(args.vehicle) and args.map):
+        args.scene = "apartment"
     try:
         service = MissionService(
             settings,
@@ -198,8 +205,12 @@ def cmd_serve(args) -> int:
             goal=args.goal,
             selector=args.selector,
             time_scale=args.time_scale,
+            vehicle=args.vehicle,
+            connect=args.connect,
+            camera=args.camera,
+            calibration=Path(args.camera_calibration) if args.camera_calibration else None,
         )
-    except SelectorError as e:
+    except (SelectorError, VehicleError, CalibrationError) as e:
         raise UsageError(str(e)) from None
     viser_port = None
     bridge = None
@@ -490,7 +501,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.set_defaults(fn=cmd_ground)
 
     sv = sub.add_parser("serve", help="the operator console: mission loop, API, page and 3D view")
-    _scene_args(sv)
+    _scene_args(sv, default=None)
     sv.add_argument("--selector", choices=["offline", "openai", "gemini"])
     sv.add_argument("--host", default="127.0.0.1")
     sv.add_argument("--port", type=int, default=8000)
@@ -498,6 +509,7 @@ def build_parser() -> argparse.ArgumentParser:
     sv.add_argument("--time-scale", type=float, default=1.0, help="sim speed x real time; 0 = as fast as possible")
     sv.add_argument("--latency", type=float, help="the offline selector's synthetic latency, seconds")
     sv.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
+    _vehicle_args(sv)
     sv.set_defaults(fn=cmd_serve)
 
     rp = sub.add_parser("replay", help="the console showing a recorded flight (MCAP) on a timeline")

@@ -245,3 +245,4 @@ class ReplayService(FrameSource):
         raise CommandError(self.refusal, 409)
 
     start_mission = hold = resume = land = reset = command = lock_mode = patch_mode = _refuse
+    arm = takeoff = emergency_stop = _refuse

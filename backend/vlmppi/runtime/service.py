@@ -22,13 +22,14 @@ from ..grounding.scheduler import GroundingScheduler, check_instruction
 from ..grounding.selectors import make_selector
 from ..modes import MODES, resolve_mode
 from ..planning.ensemble import MppiEnsemble, heading_to_goal
-from ..sim.vehicle import MujocoVehicle
+from ..vehicle.base import VehicleError
 from ..world.scene import Scene, load_scene
-from .clock import WallClock
+from .clock import SimClock, WallClock
 from .flight import world_for
 from .mission import MissionLoop
 from .recording import open_recorder
 from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out, mode_out
+from .vehicles import is_real, make_camera, make_vehicle, with_start
 
 log = logging.getLogger(__name__)
 
@@ -45,18 +46,27 @@ class MissionService(FrameSource):
     def __init__(
         self,
         settings: Settings,
-        scene: str = "apartment",
+        scene: str | None = "apartment",
         start: str | None = None,
         goal: str | None = None,
         selector: str | None = None,
         time_scale: float = 1.0,
         fpv_hz: float = 12.0,
+        vehicle: str = "sim",
+        connect: str | None = None,
+        camera: str | None = None,
+        calibration=None,
     ):
         self.settings = settings
         self.selector = make_selector(settings, selector)  # a missing key fails here, at start-up
-        self.time_scale = float(time_scale)
+        self.vehicle_kind = vehicle
+        self.real = is_real(vehicle)
+        self.time_scale = 1.0 if self.real else float(time_scale)  # a real vehicle lives in real time
         self.fpv_period = 1.0 / fpv_hz
-        self.camera = PinholeCamera.from_config(settings.camera)
+        self.stream, self.camera = make_camera(settings, camera, calibration)  # a stream: frames from it
+        if self.stream is None:
+            self.camera = PinholeCamera.from_config(settings.camera)
+        self._real_vehicle = None
         self._cmds: queue.Queue = queue.Queue()
         self._snapshot: dict | None = None
         self._seq = 0
@@ -67,7 +77,20 @@ class MissionService(FrameSource):
         self.active = False  # the loop is stepping (a mission was started and has not ended)
         self._instruction: str | None = None
         self._early_commands: list[tuple] = []  # commands before the first start, for the record
-        self._build(load_scene(scene, settings.world.scenes_dir, start=start, goal=goal))
+        if scene is None:  # a real vehicle on a scan, no MJCF: the world is the map
+            from ..world.scene import parse_point
+            from .vehicles import map_scene
+
+            if settings.world.map_file is None or goal is None:
+                raise VehicleError("without --scene, give --map FILE and --goal x,y,z")
+            g = parse_point(goal, "--goal")
+            first = map_scene(settings.world.map_file, settings, g, g)
+        else:
+            first = load_scene(scene, settings.world.scenes_dir, start=start, goal=goal)
+        if self.real:  # one link for the console's life; every mission starts where the drone is
+            self._real_vehicle = make_vehicle(vehicle, settings, first, connect=connect)
+            first = with_start(first, self._real_vehicle.state().p)
+        self._build(first)
         self.thread = threading.Thread(target=self._run, name="mission-loop", daemon=True)
 
     # --- construction (loop thread, or before it starts) --------------------------------------------
@@ -78,11 +101,19 @@ class MissionService(FrameSource):
         old = getattr(self, "loop", None)
         if old is not None:
             old.finish(if_unfinished="reset")  # closes its selector and its flight record
-            old.vehicle.close()
+            if not self.real:
+                old.vehicle.close()
         r = s.vehicle.radius_m
-        vehicle = MujocoVehicle(scene, s, yaw=heading_to_goal(scene.mission))
+        if self.real:
+            vehicle = self._real_vehicle
+        else:
+            vehicle = make_vehicle("sim", s, scene, yaw=heading_to_goal(scene.mission))
         grounding = GroundingScheduler(
-            s.grounding, self.selector, self.camera, sim_time=self.time_scale <= 0, line_width=s.camera.line_width_px
+            s.grounding,
+            self.selector,
+            self.camera,
+            sim_time=self.time_scale <= 0 and not self.real,
+            line_width=s.camera.line_width_px,
         )
         self.loop = MissionLoop(
             settings=s,
@@ -90,9 +121,10 @@ class MissionService(FrameSource):
             esdf=esdf,
             vehicle=vehicle,
             planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r),
-            clock=WallClock(self.time_scale),
+            clock=SimClock() if self.real else WallClock(self.time_scale),  # a real vehicle's advance() waits
             grounding=grounding,
             query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919),
+            camera=self.stream,
         )
         if self._instruction:
             grounding.set_instruction(self._instruction)
@@ -120,6 +152,8 @@ class MissionService(FrameSource):
             self._closed = True
             self.loop.finish(if_unfinished="stopped")
             self.loop.vehicle.close()
+            if self.stream is not None:
+                self.stream.close()
 
     def _run(self) -> None:
         try:
@@ -182,7 +216,13 @@ class MissionService(FrameSource):
         self._last_render = max(self._last_render + self.fpv_period, now - self.fpv_period)
         loop = self.loop
         st = loop.vehicle.state()
-        image = loop.vehicle.render_fpv()
+        if self.stream is not None:
+            frame = self.stream.latest()
+            if frame is None:
+                return
+            image = frame.image
+        else:
+            image = loop.vehicle.render_fpv()
         plan = loop.plan
         cands, feas = {}, {}
         if plan is not None:
@@ -280,6 +320,8 @@ class MissionService(FrameSource):
 
     def start_mission(self, scene: str | None = None, start=None, goal=None) -> str:
         def check():
+            if self.real and start is not None:
+                raise CommandError("a real vehicle starts where it is: give a goal, not a start", 422)
             if scene is None and start is None and goal is None:
                 return None
             # validated here, before anything changes: an unknown scene or a start in an obstacle is a 4xx
@@ -288,14 +330,23 @@ class MissionService(FrameSource):
             g0 = m.goal if goal is None and scene is None else goal
             st = None if s0 is None else ",".join(map(str, s0))
             gl = None if g0 is None else ",".join(map(str, g0))
-            new = load_scene(scene or self.scene.name, self.settings.world.scenes_dir, start=st, goal=gl)
+            if self.scene.extent is not None and scene is None:  # a scan's world: only the goal changes
+                from dataclasses import replace
+
+                from ..world.scene import Mission, parse_point
+
+                new = replace(self.scene, mission=Mission(start=self.scene.mission.start, goal=parse_point(gl, "goal")))
+            else:
+                new = load_scene(scene or self.scene.name, self.settings.world.scenes_dir, start=st, goal=gl)
             world_for(new, self.settings)
             return new
 
         def fn(new):
             if self.active:
                 raise CommandError("a mission is already flying: hold, land or reset it first")
-            if new is not None:
+            if self.real:
+                self._start_real(new or self.scene)
+            elif new is not None:
                 self._build(new)
             elif self.loop.outcome is not None:
                 self._build(self.scene)  # the last mission ended: fly it again from the start
@@ -305,6 +356,79 @@ class MissionService(FrameSource):
 
         args = {k: v for k, v in (("scene", scene), ("start", start), ("goal", goal)) if v is not None}
         return self._recorded("start", {k: list(v) if isinstance(v, tuple) else v for k, v in args.items()}, fn, check)
+
+    def _start_real(self, scene: Scene) -> None:
+        """A real vehicle's mission starts where it flies now, in offboard: armed and in the air first."""
+        v = self._real_vehicle
+        st = v.status()
+        if not st.link_ok:
+            raise CommandError("the link to the vehicle is down: no mission until it is back")
+        if not st.armed:
+            raise CommandError("the drone is disarmed: Arm and Take off first")
+        if "on_ground" in st.flags:
+            raise CommandError("the drone is on the ground: Take off first")
+        self._build(with_start(scene, v.state().p))
+        v.reset()  # the safety layer starts afresh with the mission (an earlier one may have ended it)
+        try:
+            if hasattr(v, "start_offboard"):
+                v.start_offboard()
+        except VehicleError as e:
+            raise CommandError(str(e)) from None
+        v.restart_clock()
+
+    # --- the vehicle's own actions (a real one) ---------------------------------------------------------
+
+    def _vehicle_action(self, name: str, args: dict, action) -> str:
+        if not self.real:
+            raise CommandError(
+                f"{name}: the sim vehicle has no autopilot (it starts in the air and Start flies it); "
+                "serve --vehicle mavlink for a real one"
+            )
+
+        def fn():
+            try:
+                return action(self._real_vehicle)
+            except VehicleError as e:
+                raise CommandError(str(e)) from None
+
+        return self._recorded(name, args, fn)
+
+    def arm(self) -> str:
+        def act(v):
+            v.arm()
+            return "armed"
+
+        return self._vehicle_action("arm", {}, act)
+
+    def takeoff(self, z_m: float | None, confirm: bool) -> str:
+        z = float(self.scene.mission.goal[2]) if z_m is None else float(z_m)
+        if not confirm:
+            raise CommandError(f'take-off to {z:.2f} m needs {{"confirm": true}}: the drone will climb', 422)
+
+        def act(v):
+            if self.active:
+                raise VehicleError("a mission is flying: the drone is in the air already")
+            v.takeoff(z)
+            return f"taking off to {z:.2f} m"
+
+        return self._vehicle_action("takeoff", {"z_m": z}, act)
+
+    def emergency_stop(self, confirm: bool) -> str:
+        """Disarm now. Runs on the calling thread (a stuck loop must not delay it), then goes in the record."""
+        if not confirm:
+            raise CommandError(
+                'the emergency stop needs {"confirm": true}: it stops the motors in the air and the drone falls', 422
+            )
+        if not self.real:
+            return self._vehicle_action("emergency_stop", {}, lambda v: None)
+        try:
+            self._real_vehicle.emergency_stop()
+        except VehicleError as e:
+            why = str(e)
+            self.call(lambda: self._note("emergency_stop", {}, False, why))
+            raise CommandError(why) from None
+        self.call(lambda: self._note("emergency_stop", {}, True, "motors disarmed"))
+        return "motors disarmed"
 
     def hold(self) -> str:
         def fn():

@@ -99,6 +99,7 @@ def console_snapshot(
             "last_decision": decision_out(last_decision),
         },
     )
+    snap.update({k: tel[k] for k in ("vehicle", "safety", "camera") if tel.get(k) is not None})
     snap["t"] = round(float(snap["t"]), 3)
     if replay is not None:
         snap["replay"] = replay

@@ -25,6 +25,7 @@ from .models import (
     Ack,
     CommandRequest,
     DecisionOut,
+    EmergencyStopRequest,
     ErrorOut,
     Health,
     ModeInfo,
@@ -34,6 +35,7 @@ from .models import (
     ReplayState,
     SceneInfo,
     StartRequest,
+    TakeoffRequest,
     Telemetry,
 )
 
@@ -148,6 +150,7 @@ def create_app(
             control_requires_token=need_token,
             replay=replay,
             record=None if replay or service.loop.recorder.dead else str(service.loop.recorder.path),
+            vehicle=getattr(service, "vehicle_kind", "sim"),
         )
 
     @app.get("/api/modes", response_model=list[ModeInfo])
@@ -269,6 +272,20 @@ def create_app(
         if key not in {m.key for m in MODES}:
             fail(404, f"unknown mode {key!r}; modes: {', '.join(m.key for m in MODES)}")
         return run(service.patch_mode, key, req.enabled, req.params)
+
+    # --- the vehicle's own actions (a real one: serve --vehicle mavlink) ----------------------------------
+
+    @app.post("/api/vehicle/arm", response_model=Ack, responses=ERRORS, dependencies=[Depends(control)])
+    def vehicle_arm():
+        return Ack(message=run(service.arm))
+
+    @app.post("/api/vehicle/takeoff", response_model=Ack, responses=ERRORS, dependencies=[Depends(control)])
+    def vehicle_takeoff(req: TakeoffRequest):
+        return Ack(message=run(service.takeoff, req.z_m, req.confirm))
+
+    @app.post("/api/vehicle/emergency-stop", response_model=Ack, responses=ERRORS, dependencies=[Depends(control)])
+    def vehicle_emergency_stop(req: EmergencyStopRequest):
+        return Ack(message=run(service.emergency_stop, req.confirm))
 
     # --- replay: the timeline (reading a record needs no token: it moves nothing) --------------------------
 

@@ -33,6 +33,7 @@ class Health(BaseModel):
     control_requires_token: bool
     replay: bool = Field(False, description="the console replays a recorded flight; control calls are refused")
     record: str | None = Field(None, description="the MCAP file the current flight is recorded to")
+    vehicle: str = Field("sim", description="the vehicle kind: sim, mavlink, ...")
 
 
 class ModeInfo(BaseModel):
@@ -103,6 +104,51 @@ class ReplayControl(BaseModel):
     speed: float | None = Field(None, gt=0, le=64, description="replay speed x real time")
 
 
+class VehicleStatusOut(BaseModel):
+    """The vehicle as the operator sees it (vehicle/base.py VehicleStatus)."""
+
+    kind: str = Field(description="sim | mavlink | betaflight | betaflight-sitl")
+    armed: bool
+    autopilot_mode: str = Field("", description="as the autopilot names it: OFFBOARD, AUTO.LOITER, GUIDED, ...")
+    link_ok: bool = True
+    heartbeat_age_s: float | None = None
+    message_rate_hz: float | None = None
+    odometry_age_s: float | None = None
+    battery_v: float | None = None
+    battery_pct: float | None = None
+    firmware: str = ""
+    flags: list[str] = []
+
+
+class SafetyEventOut(BaseModel):
+    t: float
+    action: str = Field(description="hold | resume | land | refuse | end | emergency_stop | note")
+    cause: str = Field(description="odometry | link | geofence | operator | camera | safety")
+    reason: str
+    outcome: str | None = None
+
+
+class SafetyOut(BaseModel):
+    """The safety layer (vehicle/safety.py): its state, the causes active now, the last actions."""
+
+    state: Literal["ok", "holding", "ended"]
+    causes: list[str]
+    reason: str
+    events: list[SafetyEventOut]
+    geofence: dict[str, list[float | None]] | None = None
+
+
+class CameraOut(BaseModel):
+    """A streamed camera (--camera): ok | stale | dead | connecting, the newest frame's age."""
+
+    source: str
+    status: Literal["ok", "stale", "dead", "connecting"]
+    age_s: float | None
+    fps: float
+    frames: int
+    error: str = ""
+
+
 class Telemetry(BaseModel):
     """One snapshot of the mission: what /api/state returns and /ws/telemetry streams."""
 
@@ -128,6 +174,20 @@ class Telemetry(BaseModel):
     fpv_frame: int = Field(description="id of the latest FPV frame, 0 when none was rendered")
     planner_ms: float
     replay: ReplayState | None = Field(None, description="present when the console replays a record")
+    vehicle: VehicleStatusOut | None = Field(None, description="link, arming, autopilot mode, battery")
+    safety: SafetyOut | None = None
+    camera: CameraOut | None = Field(None, description="present when the FPV comes from a stream")
+
+
+class TakeoffRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    confirm: bool = Field(False, description="must be true: the drone climbs")
+    z_m: float | None = Field(None, gt=0, le=50, description="altitude to climb to; default the goal's")
+
+
+class EmergencyStopRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    confirm: bool = Field(False, description="must be true: the motors stop in the air and the drone falls")
 
 
 class StartRequest(BaseModel):
@@ -180,6 +240,11 @@ MESSAGES = {
     "ErrorOut": ErrorOut,
     "ReplayState": ReplayState,
     "ReplayControl": ReplayControl,
+    "VehicleStatusOut": VehicleStatusOut,
+    "SafetyOut": SafetyOut,
+    "CameraOut": CameraOut,
+    "TakeoffRequest": TakeoffRequest,
+    "EmergencyStopRequest": EmergencyStopRequest,
 }
 
 

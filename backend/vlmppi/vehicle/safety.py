@@ -6,8 +6,8 @@
 - link: nothing heard from the vehicle for ``link_timeout_s`` (1 s) -> hold; back within ``link_lost_land_s``:
   resume; otherwise land, the flight ends ``link_lost``.
 - geofence: a command that would cross the fence (the map's bounds less a margin, and a ceiling) within
-  ``geofence_lookahead_s`` has its outward part refused (the drone stops at the fence); outside the fence: hold
-  at the nearest point inside, resume once inside.
+  ``geofence_lookahead_s`` has its outward part refused (the drone stops at the fence); more than 0.1 m outside
+  the fence: hold at the nearest point inside, resume once back.
 - operator: the emergency stop disarms at once; the flight ends ``emergency_stop``.
 
 Every action is a ``SafetyEvent`` the loop puts in telemetry, the event log and the flight record. Actions the
@@ -27,6 +27,9 @@ import numpy as np
 from .base import VehicleError, VehicleState, VehicleStatus
 
 log = logging.getLogger(__name__)
+# refused velocities arrive at the fence, and the flight controller's lag carries a few centimetres past it:
+# only beyond this is the drone outside (and held)
+OUTSIDE_TOLERANCE_M = 0.1
 
 
 @dataclass
@@ -62,9 +65,9 @@ class Geofence:
             )
         return cls(lo=lo, hi=hi)
 
-    def contains(self, p) -> bool:
+    def contains(self, p, tolerance_m: float = 0.0) -> bool:
         p = np.asarray(p, dtype=float)
-        return bool(np.all(p >= self.lo - 1e-9) and np.all(p <= self.hi + 1e-9))
+        return bool(np.all(p >= self.lo - tolerance_m - 1e-9) and np.all(p <= self.hi + tolerance_m + 1e-9))
 
     def clip(self, p) -> np.ndarray:
         return np.minimum(np.maximum(np.asarray(p, dtype=float), self.lo), self.hi)
@@ -245,7 +248,7 @@ class SafetyLayer:
             )
         elif status.odometry_age_s is not None and status.odometry_age_s > c.odometry_max_age_s:
             causes["odometry"] = f"odometry stale: the newest state is {status.odometry_age_s:.2f} s old"
-        if self.fence is not None and not self.fence.contains(st.p):
+        if self.fence is not None and not self.fence.contains(st.p, OUTSIDE_TOLERANCE_M):
             causes["geofence"] = "outside the geofence: " + self.fence.why_outside(st.p)
         for cause, reason in causes.items():
             if cause not in self._active:
@@ -299,6 +302,14 @@ class SafetyLayer:
     def hold_point(self, st: VehicleState) -> np.ndarray:
         """Where the loop should hold for a safety hold: inside the fence."""
         return self.fence.clip(st.p) if self.fence is not None else st.p.copy()
+
+    def reset(self) -> None:
+        """A new mission: no cause active, no hold of ours, not ended (the event log is kept)."""
+        self._active.clear()
+        self._clear_since = None
+        self._holding = False
+        self._autopilot_held = False
+        self._ended = None
 
     # --- plumbing --------------------------------------------------------------------------------
 
