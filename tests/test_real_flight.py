@@ -202,9 +202,9 @@ def test_a_stopped_camera_is_shown_and_the_selector_is_not_asked_on_stale_frames
     env = {**RELAXED, "VLMPPI_GROUNDING__REQUERY_S": "1.0", "VLMPPI_GROUNDING__OFFLINE__LATENCY_S": "0.5"}
     with SimVehicle() as sv:
         fly = Fly(sv, cloud, "--goal", "8,0,1", "--takeoff", "--prompt", "keep to the left", env=env)
-        fly.wait_flying(sv, 1.5)
+        fly.wait_flying(sv, 0.5)
         sv.fault(camera="stop")
-        time.sleep(4.0)
+        time.sleep(3.0)
         sv.fault(camera="ok")
         rc, res = fly.wait()
     assert rc == 0, fly.stderr()
@@ -213,17 +213,19 @@ def test_a_stopped_camera_is_shown_and_the_selector_is_not_asked_on_stale_frames
     notes = [m for _, m in rec.messages["/safety"] if m["cause"] == "camera"]
     stale = [m["t"] for m in notes if "stale" in m["reason"]]
     fresh = [m["t"] for m in notes if "fresh frames again" in m["reason"]]
-    assert stale and fresh and fresh[0] > stale[0], notes
+    assert stale and fresh and fresh[-1] > stale[-1], notes
     asked = [m["t_query"] for _, m in rec.messages["/selector/query"]]
-    assert not [t for t in asked if stale[0] < t < fresh[0]]  # nobody was asked on the stale view
-    assert [t for t in asked if t > fresh[0]]  # and asking went on once frames came back
+    windows = [(t0, min([t for t in fresh if t > t0], default=1e9)) for t0 in stale]
+    during = [t for t in asked for t0, t1 in windows if t0 < t < t1 - 1e-3]  # (event times are rounded to ms)
+    assert not during, (during, notes, asked)  # nobody was asked on a stale view
+    assert [t for t in asked if t > fresh[-1]]  # and asking went on once frames came back
     states = [m["camera"]["status"] for _, m in rec.messages["/telemetry"]]
     assert "ok" in states and {"stale", "dead"} & set(states)
 
 
 def test_an_autopilot_refusing_offboard_ends_with_a_clear_message_and_nothing_moves(cloud):
     with SimVehicle("--refuse-offboard") as sv:
-        fly = Fly(sv, cloud, "--goal", "3,0,1", "--takeoff", "--mode", "shortest", camera=False)
+        fly = Fly(sv, cloud, "--goal", "2,0,1", "--takeoff", "--mode", "shortest", camera=False)
         rc, _ = fly.wait()
         assert rc == 2
         errors = [line for _, line in fly.lines if "error:" in line]

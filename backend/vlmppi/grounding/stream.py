@@ -143,7 +143,7 @@ class StreamCamera:
             if not cap.isOpened():
                 self._set_error("cannot open the stream")
                 self._stop.wait(backoff)
-                backoff = min(backoff * 2, 5.0)
+                backoff = min(backoff * 2, 1.5)  # a camera back from a glitch is seen soon
                 continue
             backoff = 0.5
             while not self._stop.is_set():

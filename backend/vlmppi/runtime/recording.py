@@ -95,6 +95,7 @@ def scene_info(scene, camera_cfg: dict) -> dict:
         "notes": scene.notes,
         "geoms": [_geom_dict(g) for g in scene.geoms],
         "camera": camera_cfg,
+        **({"extent": [np.asarray(a).tolist() for a in scene.extent]} if getattr(scene, "extent", None) else {}),
     }
 
 

@@ -36,8 +36,14 @@ def scene_from_info(info: dict) -> Scene:
         for g in info["geoms"]
     ]
     mission = Mission(start=np.array(info["start"], dtype=float), goal=np.array(info["goal"], dtype=float))
+    extent = info.get("extent")  # a world that was a scan: its bounds
     return Scene(
-        name=info["name"], path=Path(info.get("path", "")), mission=mission, geoms=geoms, notes=info.get("notes", "")
+        name=info["name"],
+        path=Path(info.get("path", "")),
+        mission=mission,
+        geoms=geoms,
+        notes=info.get("notes", ""),
+        extent=None if extent is None else (np.array(extent[0]), np.array(extent[1])),
     )
 
 

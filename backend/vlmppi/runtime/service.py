@@ -23,9 +23,9 @@ from ..grounding.selectors import make_selector
 from ..modes import MODES, resolve_mode
 from ..planning.ensemble import MppiEnsemble, heading_to_goal
 from ..vehicle.base import VehicleError
-from ..world.scene import Scene, load_scene
+from ..world.scene import Scene, SceneError, load_scene
 from .clock import SimClock, WallClock
-from .flight import world_for
+from .flight import check_mission, world_for
 from .mission import MissionLoop
 from .recording import open_recorder
 from .snapshot import FrameSource, candidates_out, console_snapshot, decision_out, mode_out
@@ -97,7 +97,9 @@ class MissionService(FrameSource):
 
     def _build(self, scene: Scene) -> None:
         s = self.settings
-        esdf = world_for(scene, s)
+        esdf = world_for(scene, s, check=not self.real)  # a real drone's start is where it is: checked at Start
+        if self.real:
+            check_mission(scene, esdf, s.vehicle.radius_m, which=("goal",))
         old = getattr(self, "loop", None)
         if old is not None:
             old.finish(if_unfinished="reset")  # closes its selector and its flight record
@@ -221,8 +223,15 @@ class MissionService(FrameSource):
             if frame is None:
                 return
             image = frame.image
-        else:
+        elif hasattr(loop.vehicle, "render_fpv"):
             image = loop.vehicle.render_fpv()
+        else:  # a real vehicle without --camera: say so where the image would be
+            if self._frame_id == 0:
+                from .replay import _placeholder_jpeg
+
+                c = self.settings.camera
+                self._put_frame(_placeholder_jpeg(c.width, c.height, "no camera: serve --camera URL shows its FPV"))
+            return
         plan = loop.plan
         cands, feas = {}, {}
         if plan is not None:
@@ -367,7 +376,12 @@ class MissionService(FrameSource):
             raise CommandError("the drone is disarmed: Arm and Take off first")
         if "on_ground" in st.flags:
             raise CommandError("the drone is on the ground: Take off first")
-        self._build(with_start(scene, v.state().p))
+        here = with_start(scene, v.state().p)
+        self._build(here)
+        try:
+            check_mission(here, self.loop.esdf, self.settings.vehicle.radius_m, which=("start",))
+        except SceneError as e:
+            raise CommandError(f"cannot start here: {e}") from None
         v.reset()  # the safety layer starts afresh with the mission (an earlier one may have ended it)
         try:
             if hasattr(v, "start_offboard"):
@@ -450,6 +464,14 @@ class MissionService(FrameSource):
 
     def land(self) -> str:
         def fn():
+            if self.real:  # the autopilot's land, flown or not: the mission (if any) ends with it
+                try:
+                    self._real_vehicle.land()
+                except VehicleError as e:
+                    raise CommandError(str(e)) from None
+                if self.active:
+                    self.loop.outcome = "landed"
+                return "landing"
             self._require_flying()
             self.loop.land(self.loop.vehicle.state())
             return self.loop.flight_state

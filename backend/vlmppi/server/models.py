@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, StrictBool
 
 Vec3 = tuple[float, float, float]
 FlightState = Literal[
@@ -181,13 +181,13 @@ class Telemetry(BaseModel):
 
 class TakeoffRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    confirm: bool = Field(False, description="must be true: the drone climbs")
+    confirm: StrictBool = Field(False, description="must be true: the drone climbs")
     z_m: float | None = Field(None, gt=0, le=50, description="altitude to climb to; default the goal's")
 
 
 class EmergencyStopRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    confirm: bool = Field(False, description="must be true: the motors stop in the air and the drone falls")
+    confirm: StrictBool = Field(False, description="must be true: the motors stop in the air and the drone falls")
 
 
 class StartRequest(BaseModel):
