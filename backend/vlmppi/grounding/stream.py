@@ -101,8 +101,16 @@ class Frame:
 class StreamCamera:
     """Reads ``source`` (a URL or /dev/videoN) in a thread; ``latest()`` is the newest frame and its age."""
 
-    def __init__(self, source: str, camera: PinholeCamera, distortion: np.ndarray | None = None, clock=time.monotonic):
+    def __init__(
+        self,
+        source: str,
+        camera: PinholeCamera,
+        distortion: np.ndarray | None = None,
+        max_age_s: float = 1.0,
+        clock=time.monotonic,
+    ):
         self.source = source
+        self.max_age_s = max_age_s
         self.camera = camera
         self.distortion = distortion
         self._now = clock
@@ -112,7 +120,6 @@ class StreamCamera:
         self._seq = 0
         self._times: list[float] = []
         self._error = ""
-        self._state = "connecting"
         self._stop = threading.Event()
         self._maps = None
         self._thread = threading.Thread(target=self._run, name="camera-stream", daemon=True)
@@ -160,7 +167,7 @@ class StreamCamera:
                 with self._lock:
                     self._frame, self._t = rgb, now
                     self._seq += 1
-                    self._state, self._error = "ok", ""
+                    self._error = ""
                     self._times = [t for t in self._times if now - t < 2.0] + [now]
             cap.release()
             self._stop.wait(0.5)
@@ -170,7 +177,6 @@ class StreamCamera:
             if why != self._error:
                 log.warning("camera %s: %s", self.source, why)
             self._error = why
-            self._state = "dead" if self._frame is None else "stale"
 
     def _prepare(self, rgb: np.ndarray) -> np.ndarray:
         import cv2
@@ -200,9 +206,10 @@ class StreamCamera:
         with self._lock:
             age = None if self._t is None else now - self._t
             fps = len([t for t in self._times if now - t < 2.0]) / 2.0
-            state = self._state
-            if state == "ok" and age is not None and age > 1.0:
-                state = "stale"
+            if age is None:
+                state = "dead" if self._error else "connecting"
+            else:  # what the selector would be shown: the newest frame's age decides, whatever the socket does
+                state = "stale" if age > self.max_age_s else "ok"
             return {
                 "source": self.source,
                 "status": state,

@@ -132,4 +132,4 @@ def make_camera(settings: Settings, source: str | None, calibration: Path | None
         return None, pinhole
     from ..grounding.stream import StreamCamera
 
-    return StreamCamera(source, pinhole, dist), pinhole
+    return StreamCamera(source, pinhole, dist, max_age_s=settings.camera.max_age_s), pinhole
