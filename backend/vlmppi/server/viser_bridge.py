@@ -25,8 +25,19 @@ def _wxyz(mat: np.ndarray) -> tuple[float, float, float, float]:
 
 
 def add_scene(server, scene: Scene, root: str = "/scene") -> None:
-    """Each static geom as the closest viser primitive (boxes, spheres, cylinders; hulls for meshes)."""
+    """Each static geom as the closest viser primitive (boxes, spheres, cylinders; hulls for meshes); a world
+    that is a scan (--map, no MJCF) as its points."""
     api = server.scene
+    if not scene.geoms and scene.extent is not None and scene.path.is_file():
+        from ..world.scan import MapError, load_scan_points
+
+        try:
+            pts = load_scan_points(scene.path)
+        except MapError as e:
+            log.warning("3D view: %s", e)
+            return
+        pts = pts[:: max(1, len(pts) // 150_000)].astype(np.float32)  # enough to see the room, light to send
+        api.add_point_cloud(f"{root}/scan", points=pts, colors=(175, 165, 150), point_size=0.02)
     for i, g in enumerate(scene.geoms):
         name = f"{root}/{g.name or 'geom'}_{i}"
         rgb = (175, 165, 150)
