@@ -64,9 +64,10 @@ def test_pcd_stl_and_obj_maps(tmp_path):
         path = tmp_path / f"cube{suffix}"
         box.export(path)
         e = load_or_build_map(path, 0.05, 0.5, None, sample_m=0.02).esdf
-        # 1.0 m from the +x face (at x = 0.5), 0.5 m from the top face
-        assert abs(e.distance_at([1.5, 0.0, 0.0]) - 1.0) < 0.05
-        assert abs(e.distance_at([0.0, 0.0, 1.0]) - 0.5) < 0.05
+        # the grid spans the points +- 0.5 m: 0.4 m from the +x face (at x = 0.5), 0.3 m above the top face
+        assert abs(e.distance_at([0.9, 0.0, 0.0]) - 0.4) < 0.03
+        assert abs(e.distance_at([0.1, 0.2, 0.8]) - 0.3) < 0.03
+        assert e.distance_at([0.5, 0.0, 0.0]) <= 0.0  # on the surface
     pts = np.random.default_rng(3).uniform(-1, 1, (5000, 3))
     pts[:, 2] = 0.0  # a scanned floor patch
     write_cloud(tmp_path / "floor.pcd", pts)
