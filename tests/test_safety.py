@@ -2,7 +2,6 @@
 refuses the climb, a start outside the fence that holds at its edge; and every action in the record."""
 
 import numpy as np
-import pytest
 
 from vlmppi.runtime.flight import fly_mode, track_arrays
 from vlmppi.runtime.records import read_record
@@ -24,8 +23,8 @@ def test_geofence_arithmetic():
     v, why = f.limit_velocity([8.5, 1.0, 1.0], [1.0, 1.0, 0.0], 0.5)  # at the x fence: x stops, y to its own edge
     assert np.allclose(v, [0.0, 1.0, 0.0]) and "+x refused" in why
     assert f.as_dict()["lo"][2] is None  # JSON has no infinity
-    with pytest.raises(ValueError, match="empty"):
-        Geofence.from_bounds([0, 0, 0], [1, 1, 1], margin_m=0.6)
+    thin = Geofence.from_bounds([0, 0, 0], [1, 8, 3], margin_m=0.6)  # 1 m wide: x is not fenced
+    assert thin.lo[0] == -np.inf and thin.hi[0] == np.inf and thin.hi[1] == 7.4
 
 
 def test_a_ceiling_refuses_the_climb_and_the_flight_goes_on_below_it(settings, apartment, tmp_path):

@@ -58,13 +58,15 @@ def is_real(kind: str) -> bool:
 
 
 def make_vehicle(kind: str, settings: Settings, scene: Scene, connect: str | None = None, yaw: float = 0.0):
-    """The vehicle of ``kind``, connected, inside the safety layer with the map's geofence."""
+    """The vehicle of ``kind``, connected, inside the safety layer with the map's geofence. The sim has its
+    walls in the physics: it is fenced only when asked (a ceiling, or a scan as its map), so an open MJCF
+    whose obstacles do not bound the room flies as it always did."""
     factory = VEHICLE_KINDS.get(kind)
     if factory is None:
         raise VehicleError(f"unknown vehicle {kind!r}; known: {', '.join(VEHICLE_KINDS)}")
-    return SafetyLayer(
-        factory(settings, scene, connect=connect, yaw=yaw), settings.safety, geofence_for(scene, settings)
-    )
+    fenced = is_real(kind) or settings.safety.ceiling_m is not None or settings.world.map_file is not None
+    fence = geofence_for(scene, settings) if fenced else None
+    return SafetyLayer(factory(settings, scene, connect=connect, yaw=yaw), settings.safety, fence)
 
 
 # --- the map ------------------------------------------------------------------------------------------------

@@ -56,6 +56,8 @@ class Geofence:
         lo = np.asarray(lo, dtype=float) + margin_m
         hi = np.asarray(hi, dtype=float) - margin_m
         lo[2] = -np.inf  # no floor to the fence: the floor is the ground, and landing must stay possible
+        thin = hi[:2] <= lo[:2]  # a map thinner than twice the margin does not bound that axis
+        lo[:2][thin], hi[:2][thin] = -np.inf, np.inf
         if ceiling_m is not None:
             hi[2] = min(hi[2], float(ceiling_m))
         if np.any(hi <= lo):
