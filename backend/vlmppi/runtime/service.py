@@ -435,13 +435,15 @@ class MissionService(FrameSource):
             )
         if not self.real:
             return self._vehicle_action("emergency_stop", {}, lambda v: None)
+        # into the record first, from this thread (the recorder locks): the stop ends the flight, and the loop
+        # closes the record as soon as it sees that
+        self._note("emergency_stop", {}, True, "sent: disarming the motors")
         try:
             self._real_vehicle.emergency_stop()
         except VehicleError as e:
             why = str(e)
-            self.call(lambda: self._note("emergency_stop", {}, False, why))
+            self._note("emergency_stop", {}, False, why)
             raise CommandError(why) from None
-        self.call(lambda: self._note("emergency_stop", {}, True, "motors disarmed"))
         return "motors disarmed"
 
     def hold(self) -> str:
