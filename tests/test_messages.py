@@ -24,6 +24,10 @@ PAGE_NAMES = {
     "rp": ["ReplayState"],
     "cfg": ["ConsoleConfig"],
     "data": ["Ack", "ErrorOut"],
+    "v": ["VehicleStatusOut"],
+    "cam": ["CameraOut"],
+    "sf": ["SafetyOut"],
+    "lastEv": ["SafetyEventOut"],
 }
 
 
@@ -81,8 +85,10 @@ def test_the_check_catches_a_missing_field():
 def test_each_telemetry_field_is_declared_once():
     """A field of the flight's telemetry is declared in messages.py and nowhere else in the backend: no
     second dict, tuple of names or model spells the shape out again."""
-    # words used for other things too (FlightResult.planner_ms is the list of every step's)
+    # words used for other things too (FlightResult.planner_ms is the list of every step's; vehicle, safety and
+    # camera are also config sections and the loop's parts)
     generic = {"t", "mode", "yaw", "selector", "instruction", "position", "velocity", "planner_ms"}
+    generic |= {"vehicle", "safety", "camera"}
     names = [n for n in messages.FlightTelemetry.model_fields if n not in generic]
     backend = ROOT / "backend" / "vlmppi"
     offenders = []

@@ -15,10 +15,23 @@ import copy
 import json
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, StrictBool
 
 Vec3 = tuple[float, float, float]
-FlightState = Literal["idle", "waiting", "flying", "holding", "landing", "landed", "goal", "collision", "timeout"]
+FlightState = Literal[
+    "idle",
+    "waiting",
+    "flying",
+    "holding",
+    "landing",
+    "landed",
+    "goal",
+    "collision",
+    "timeout",
+    "link_lost",
+    "odometry_lost",
+    "emergency_stop",
+]
 ModeSource = Literal["selector", "lock", "initial", "fixed"]
 SelectorHealth = Literal["idle", "querying", "ok", "failing", "holding"]
 ParamValue = float | bool | list[float]
@@ -31,6 +44,51 @@ class SelectorTelemetry(BaseModel):
     status: SelectorHealth
     latency_estimate_s: float = Field(description="the latency L the next query is planned for")
     failures_in_row: int
+
+
+class VehicleStatusOut(BaseModel):
+    """The vehicle as the operator sees it (vehicle/base.py VehicleStatus)."""
+
+    kind: str = Field(description="sim | mavlink | betaflight | betaflight-sitl")
+    armed: bool
+    autopilot_mode: str = Field("", description="as the autopilot names it: OFFBOARD, AUTO.LOITER, GUIDED, ...")
+    link_ok: bool = True
+    heartbeat_age_s: float | None = None
+    message_rate_hz: float | None = None
+    odometry_age_s: float | None = None
+    battery_v: float | None = None
+    battery_pct: float | None = None
+    firmware: str = ""
+    flags: list[str] = []
+
+
+class SafetyEventOut(BaseModel):
+    t: float
+    action: str = Field(description="hold | resume | land | refuse | end | emergency_stop | note")
+    cause: str = Field(description="odometry | link | geofence | operator | camera | safety")
+    reason: str
+    outcome: str | None = None
+
+
+class SafetyOut(BaseModel):
+    """The safety layer (vehicle/safety.py): its state, the causes active now, the last actions."""
+
+    state: Literal["ok", "holding", "ended"]
+    causes: list[str]
+    reason: str
+    events: list[SafetyEventOut]
+    geofence: dict[str, list[float | None]] | None = None
+
+
+class CameraOut(BaseModel):
+    """A streamed camera (--camera): ok | stale | dead | connecting, the newest frame's age."""
+
+    source: str
+    status: Literal["ok", "stale", "dead", "connecting"]
+    age_s: float | None
+    fps: float
+    frames: int
+    error: str = ""
 
 
 class FlightTelemetry(BaseModel):
@@ -52,6 +110,9 @@ class FlightTelemetry(BaseModel):
     instruction: str | None = None
     planner_ms: float = Field(0.0, description="compute time of the last MPPI step")
     selector: SelectorTelemetry | None = Field(None, description="absent when the flight has no selector (fly --mode)")
+    vehicle: VehicleStatusOut | None = Field(None, description="link, arming, autopilot mode, battery")
+    safety: SafetyOut | None = Field(None, description="the safety layer, when one wraps the vehicle")
+    camera: CameraOut | None = Field(None, description="present when the FPV comes from a stream")
 
 
 # --- the selector's queries and answers -------------------------------------------------------------------
@@ -88,6 +149,8 @@ class SelectorQuery(BaseModel):
     predicted_state: list[float]
     image_sent: bool
     image_bytes: int
+    camera: str | None = Field(None, description="the streamed camera the image came from (--camera)")
+    frame_age_s: float | None = Field(None, description="age of the streamed frame when it was sent")
 
 
 # --- candidates and plans ---------------------------------------------------------------------------------
@@ -163,6 +226,7 @@ class SceneRecord(SceneInfo):
     geoms: list[GeomInfo]
     camera: dict = Field(description="the camera settings (camera.* of the config)")
     t0_ns: int = Field(0, description="wall time of the flight's t = 0, ns since the epoch")
+    extent: list[list[float]] | None = Field(None, description="a scan map's bounds (lo, hi), when flown on one")
 
 
 class ModeInfo(BaseModel):
@@ -220,6 +284,7 @@ class Health(BaseModel):
     control_requires_token: bool
     replay: bool = Field(False, description="the console replays a recorded flight; control calls are refused")
     record: str | None = Field(None, description="the MCAP file the current flight is recorded to")
+    vehicle: str = Field("sim", description="the vehicle kind: sim, mavlink, ...")
 
 
 class ConsoleConfig(BaseModel):
@@ -253,6 +318,17 @@ class ModePatch(BaseModel):
     params: dict[str, ParamValue] | None = Field(
         None, description="guide parameters of the mode, validated against their ranges (e.g. delta_ref_m)"
     )
+
+
+class TakeoffRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    confirm: StrictBool = Field(False, description="must be true: the drone climbs")
+    z_m: float | None = Field(None, gt=0, le=50, description="altitude to climb to; default the goal's")
+
+
+class EmergencyStopRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    confirm: StrictBool = Field(False, description="must be true: the motors stop in the air and the drone falls")
 
 
 class ReplayControl(BaseModel):
@@ -296,6 +372,11 @@ MESSAGES: dict[str, type[BaseModel]] = {
         ErrorOut,
         ReplayState,
         ReplayControl,
+        VehicleStatusOut,
+        SafetyOut,
+        CameraOut,
+        TakeoffRequest,
+        EmergencyStopRequest,
     )
 }
 

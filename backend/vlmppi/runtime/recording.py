@@ -34,6 +34,7 @@ from ..messages import (
     GeomInfo,
     OperatorCommand,
     Plan,
+    SafetyEventOut,
     SceneRecord,
     SelectorQuery,
     standalone_schema,
@@ -68,6 +69,7 @@ def scene_info(scene, camera_cfg: dict, t0_ns: int = 0) -> SceneRecord:
         geoms=[_geom_info(g) for g in scene.geoms],
         camera=camera_cfg,
         t0_ns=t0_ns,
+        extent=[np.asarray(a).tolist() for a in scene.extent] if getattr(scene, "extent", None) else None,
     )
 
 
@@ -158,6 +160,7 @@ class FlightRecorder:
             "/selector/query": json_channel("/selector/query", SelectorQuery),
             "/selector/answer": json_channel("/selector/answer", Decision),
             "/operator/command": json_channel("/operator/command", OperatorCommand),
+            "/safety": json_channel("/safety", SafetyEventOut),
             "/scene": fc.SceneUpdateChannel("/scene", context=ctx),
             "/candidates": fc.SceneUpdateChannel("/candidates", context=ctx),
             "/tf": fc.FrameTransformChannel("/tf", context=ctx),
@@ -371,8 +374,16 @@ class FlightRecorder:
         )
 
     @_safe
-    def query(self, decision, frame) -> None:
-        """A query as it is sent: the prompt, the menu, the image (when one was drawn)."""
+    def safety(self, event) -> None:
+        """One safety action (vehicle/safety.py SafetyEvent): its own channel and the event log."""
+        d = event.as_dict()
+        self._log("/safety", SafetyEventOut.model_validate(d).model_dump_json(), d["t"])
+        self._event(d["t"], f"safety {d['action']} ({d['cause']}): {d['reason']}", warn=d["action"] != "resume")
+
+    @_safe
+    def query(self, decision, frame, extra: dict | None = None) -> None:
+        """A query as it is sent: the prompt, the menu, the image (when one was drawn); ``extra``: where the
+        image came from (a streamed camera and the frame's age)."""
         from foxglove import messages as fm
 
         t = decision.t_query
@@ -392,6 +403,8 @@ class FlightRecorder:
             predicted_state=decision.predicted_state,
             image_sent=frame is not None and frame.jpeg is not None,
             image_bytes=len(jpeg) if jpeg else 0,
+            camera=(extra or {}).get("camera"),
+            frame_age_s=(extra or {}).get("frame_age_s"),
         )
         self._log("/selector/query", query.model_dump_json(), t)
         if jpeg:

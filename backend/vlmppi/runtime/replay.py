@@ -38,8 +38,14 @@ def scene_from_info(info: dict) -> Scene:
         for g in info["geoms"]
     ]
     mission = Mission(start=np.array(info["start"], dtype=float), goal=np.array(info["goal"], dtype=float))
+    extent = info.get("extent")  # a world that was a scan: its bounds
     return Scene(
-        name=info["name"], path=Path(info.get("path", "")), mission=mission, geoms=geoms, notes=info.get("notes", "")
+        name=info["name"],
+        path=Path(info.get("path", "")),
+        mission=mission,
+        geoms=geoms,
+        notes=info.get("notes", ""),
+        extent=None if extent is None else (np.array(extent[0]), np.array(extent[1])),
     )
 
 
@@ -101,6 +107,7 @@ class ReplayService(FrameSource):
         self.duration_s = self.tel.t[-1]
         self.complete = rec.complete
         self.time_scale = float(speed)
+        self.vehicle_kind = "replay"  # the record is flown already: no vehicle to command
         self.rate_hz = rate_hz
         self._init_frames()
         self._lock = threading.Lock()
@@ -262,3 +269,4 @@ class ReplayService(FrameSource):
         raise CommandError(self.refusal, 409)
 
     start_mission = hold = resume = land = reset = command = lock_mode = patch_mode = _refuse
+    arm = takeoff = emergency_stop = _refuse

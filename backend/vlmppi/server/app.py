@@ -1,4 +1,4 @@
-"""The console's API and page: the routers (mission, modes, commands, streams, replay) over a ConsoleBackend
+"""The console's API and page: the routers (mission, modes, commands, vehicle, streams, replay) over a ConsoleBackend
 (the live mission or a replay), the error handlers, the page and its static files."""
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from ..messages import ConsoleConfig
 from .backend import ConsoleBackend
 from .deps import ConsoleOptions, Options
 from .errors import install_error_handlers
-from .routes import commands, mission, modes, replay, streams
+from .routes import commands, mission, modes, replay, streams, vehicle
 
 FRONTEND = REPO_ROOT / "frontend"
 
@@ -54,7 +54,7 @@ def create_app(
     )
     app.state.stopping = threading.Event()  # set when the server shuts down: streams end
     install_error_handlers(app)
-    for r in (mission, modes, commands, streams, replay):
+    for r in (mission, modes, commands, vehicle, streams, replay):
         app.include_router(r.router)
 
     @app.get("/api/console-config", response_model=ConsoleConfig, tags=["page"])

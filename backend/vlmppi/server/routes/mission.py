@@ -24,6 +24,7 @@ def health(service: Backend, options: Options):
         control_requires_token=options.need_token,
         replay=service.is_replay,
         record=service.record_path,
+        vehicle=service.vehicle_kind,
     )
 
 
