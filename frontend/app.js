@@ -90,6 +90,9 @@ function update(s) {
     b.classList.toggle("locked", b.dataset.mode === s.mode && s.mode_source === "lock");
     const c = s.candidates.find((c) => c.key === b.dataset.mode);
     b.classList.toggle("disabled-mode", !!c && !c.enabled);
+    b.classList.toggle("stalled-mode", !!c && !!c.stalled);  // like infeasible: not offered to the selector
+    const fb = s.route_fallbacks && s.route_fallbacks[b.dataset.mode];
+    if (!replay) b.title = c && c.stalled ? "stalled: no progress, recovering" : (fb ? "route fallback: " + fb : "");
   }
   $("auto").classList.toggle("active", s.mode_source !== "lock");
   if (replay) { updateReplay(s.replay); return; }

@@ -235,6 +235,10 @@ def cmd_schema(args) -> int:
 def cmd_eval(args) -> int:
     from .eval.suite import run_eval
 
+    if args.scenes:
+        return _eval_campaign(args)
+    if args.only:
+        raise UsageError("--only filters the rooms of --scenes DIR")
     settings, scene = _load(args)
     if args.trials < 1:
         raise UsageError("--trials must be at least 1")
@@ -253,6 +257,63 @@ def cmd_eval(args) -> int:
         **{s: {k: v for k, v in d.items() if k != "rows"} for s, d in res["suites"].items()},
     }
     print(json.dumps(summary) if args.json else f"wrote {Path(args.out) / 'report.md'} ({json.dumps(summary)})")
+    return 0
+
+
+def _eval_campaign(args) -> int:
+    """eval --suite modes --scenes DIR: every mode in every room of DIR (eval/campaign.py)."""
+    from .config import Settings
+    from .eval.campaign import run_campaign
+    from .modes import resolve_mode
+
+    if args.suite != "modes":
+        raise UsageError("--scenes DIR flies the modes suite only: give --suite modes")
+    if args.trials < 1:
+        raise UsageError("--trials must be at least 1")
+    folder = Path(args.scenes)
+    if not folder.is_dir():
+        raise UsageError(f"--scenes {folder}: not a folder (make rooms with `vlmppi scenes generate`)")
+    try:
+        modes = [resolve_mode(m).key for m in args.modes.split(",")] if args.modes else None
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    settings = _apply_args(Settings(), args)
+    try:
+        res = run_campaign(
+            settings, folder, args.trials, args.workers, Path(args.out), modes, args.only, progress=not args.json
+        )
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    summary = {"out": str(Path(args.out).resolve()), "wall_s": res["wall_s"], "rooms": res["rooms"], **res["overall"]}
+    print(json.dumps(summary) if args.json else f"wrote {Path(args.out) / 'report.md'} ({json.dumps(summary)})")
+    return 0
+
+
+def cmd_scenes(args) -> int:
+    from .config import Settings
+    from .eval.contact_sheet import room_picture
+    from .world.generate import write_rooms
+    from .world.scene import load_scene
+
+    if args.action != "generate":
+        raise UsageError(f"unknown scenes action {args.action!r}")
+    if args.count < 1 or args.count > 10000:
+        raise UsageError(f"--count must be in 1..10000, got {args.count}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {args.seed}")
+    settings = Settings()
+    out = Path(args.out)
+    rows = write_rooms(args.count, args.seed, out, settings)
+    for r in rows:
+        scene = load_scene(str(out / r["room"]), settings.world.scenes_dir)
+        room_picture(scene, out / r["room"] / "picture.png", title=f"{r['room']}: " + ", ".join(r["features"]))
+    summary = {
+        "out": str(out.resolve()),
+        "rooms": len(rows),
+        "with_route": sum(r["route_exists"] for r in rows),
+        "axis_obstacle": sum(r["axis_obstacle"] for r in rows),
+    }
+    print(json.dumps(summary) if args.json else f"wrote {len(rows)} rooms to {out} ({json.dumps(summary)})")
     return 0
 
 
@@ -386,7 +447,19 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--selector", choices=["offline", "openai", "gemini"])
     e.add_argument("--json", action="store_true")
     e.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
+    e.add_argument(
+        "--scenes", help="a folder of rooms (vlmppi scenes generate): fly every mode in each (--suite modes)"
+    )
+    e.add_argument("--only", help="with --scenes: only rooms whose mission.yaml has this key true (axis_obstacle)")
     e.set_defaults(fn=cmd_eval)
+
+    gs = sub.add_parser("scenes", help="generated rooms: `vlmppi scenes generate --count N --seed S --out DIR`")
+    gs.add_argument("action", choices=["generate"])
+    gs.add_argument("--count", type=int, default=20)
+    gs.add_argument("--seed", type=int, default=0, help="rooms seed .. seed+count-1")
+    gs.add_argument("--out", default="rooms")
+    gs.add_argument("--json", action="store_true")
+    gs.set_defaults(fn=cmd_scenes)
 
     sc = sub.add_parser("schema", help="the JSON schema of the API messages (shared/api.schema.json)")
     sc.add_argument("--out")

@@ -157,6 +157,29 @@ class ModesConfig(BaseModel):
     aggressive: AggressiveMode = AggressiveMode()
 
 
+class RoutesConfig(BaseModel):
+    """Each mode's global route and cost-to-go (planning/routes.py): a fast-marching search on the ESDF
+    with the mode's preference as traversal cost. Every weight is extra cost per metre of route."""
+
+    enabled: bool = Field(True, description="J_nav reads the mode's cost-to-go and the guides its route")
+    cache_dir: Path = Field(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "vlmppi" / "routes")
+    w_near: float = Field(1.0, ge=0, description="all modes: ((near_m - gap)_+ / near_m)^2, keep off surfaces")
+    near_m: float = Field(0.3, gt=0, description="gap below which w_near starts to count")
+    w_alt: float = Field(0.5, ge=0, description="all but high_fly: (z - z_line)^2 per m^2, go round before over")
+    w_clear: float = Field(1.5, ge=0, description="safe_center: 1 - min(gap, d_max) / d_max")
+    w_offset: float = Field(1.0, ge=0, description="hugs: min((e_lat - s delta_ref)^2, 1) per m^2")
+    w_side: float = Field(4.0, ge=0, description="hugs: (-s e_lat)_+ per m on the wrong side of the axis")
+    w_high: float = Field(2.0, ge=0, description="high_fly: (z_ref - z)_+^2 per m^2 below the cruise altitude")
+    tie_weight: float = Field(
+        0.03, ge=0, description="tie rule, all but the hugs: min(e_lat_+, 1 m) per m; near-equal routes keep right"
+    )
+    w_tube: float = Field(4.0, ge=0, description="cost-to-go field: (dist to the route - tube_m)_+^2 per m^2")
+    tube_m: float = Field(0.3, ge=0, description="radius around the route where the cost-to-go adds nothing")
+    fallback_side_m: float = Field(0.25, ge=0, description="a hug's route this far on the wrong side counts")
+    fallback_length_m: float = Field(0.6, ge=0, description="... over this much route length: fallback")
+    fallback_altitude_m: float = Field(0.3, ge=0, description="high_fly: route peaks this far below z_ref_m")
+
+
 class PlanningConfig(BaseModel):
     device: str = Field("cpu", description="torch device; 'auto' takes cuda when present")
     num_samples: int = Field(128, ge=1, description="N per mode")
@@ -172,6 +195,13 @@ class PlanningConfig(BaseModel):
     threads: int = Field(0, ge=0, description="torch intra-op threads; 0 keeps torch's choice")
     nav: NavConfig = NavConfig()
     collision: CollisionConfig = CollisionConfig()
+    routes: RoutesConfig = RoutesConfig()
+    stall_s: float = Field(4.0, gt=0, description="progress watch: a mode without progress this long is stalled")
+    stall_progress_m: float = Field(
+        0.25, ge=0, description="progress = decrease of the mode's cost-to-go; less than this in stall_s is none"
+    )
+    recover_speed_mps: float = Field(0.5, gt=0, description="a stalled flown mode descends its cost-to-go this fast")
+    recover_s: float = Field(3.0, gt=0, description="... for this long, then MPPI takes over again")
 
 
 class ControlConfig(BaseModel):
@@ -194,6 +224,7 @@ class MissionConfig(BaseModel):
     goal_radius_m: float = Field(0.3, gt=0)
     goal_speed_mps: float = Field(0.3, gt=0)
     timeout_s: float = Field(60.0, gt=0)
+    land_speed_mps: float = Field(0.35, gt=0, le=0.5, description="safe land: descent speed onto the floor")
 
 
 class CameraConfig(BaseModel):
@@ -295,7 +326,7 @@ def load_settings(**overrides) -> Settings:
     return Settings(**overrides)
 
 
-MACHINE_PATHS = frozenset({"world.cache_dir", "world.scenes_dir", "record.dir"})
+MACHINE_PATHS = frozenset({"world.cache_dir", "world.scenes_dir", "record.dir", "planning.routes.cache_dir"})
 
 
 def settings_yaml(settings: BaseModel, skip: frozenset[str] = frozenset(), prefix: str = "") -> str:

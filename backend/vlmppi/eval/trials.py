@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import Settings
-from ..modes import MODES
+from ..modes import KEYS, MODES
 from ..world.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -128,7 +128,11 @@ def run_trials(
 ) -> list[Trial]:
     from ..runtime.flight import world_for
 
-    world_for(scene, settings)  # build and cache the ESDF once, before the workers start
+    esdf = world_for(scene, settings)  # build and cache the ESDF once, before the workers start
+    if settings.planning.routes.enabled:  # and the modes' routes
+        from ..planning.routes import mode_routes
+
+        mode_routes(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, list(KEYS))
     modes = modes or [m.key for m in MODES]
     folder = _record_folder(settings, scene, suite)
     jobs = []

@@ -40,6 +40,7 @@ class RolloutBatch:
     v_goal: torch.Tensor | None = None  # (..., H) v . g / |g|, g = goal - p
     to_goal: torch.Tensor | None = None  # (3, ..., H) g = goal - p, when the caller has it
     m: MissionTensors | None = None
+    z_route: torch.Tensor | None = None  # (..., H) altitude of the mode's route (planning/routes.py), when routed
 
     def row(self, k: int) -> RolloutRow:
         """Mode row k of the batch; fields are sliced when read (views, no copies)."""
@@ -242,9 +243,8 @@ def guide_cost(
         side = 1.0 if key == "left_hug" else -1.0
         return guide_cost_hug(r, side, params.w_trk, params.w_barr, params.delta_ref_m)
     if key == "high_fly":
-        z_ref = high_fly_reference(
-            z_now, params.z_ref_m, z_goal, dist_goal_h, r.t, params.z_ramp_s, params.descend_radius_m
-        )
+        z_cruise = params.z_ref_m if r.z_route is None else r.z_route  # the route's altitude, when routed
+        z_ref = high_fly_reference(z_now, z_cruise, z_goal, dist_goal_h, r.t, params.z_ramp_s, params.descend_radius_m)
         return guide_cost_high_fly(r, z_ref, params.w_z, params.alpha0, params.alpha_decay, params.eta_max, horizon_s)
     if key == "aggressive":
         return guide_cost_aggressive(r, params.beta, params.w_soft, params.eps_loose_m)

@@ -36,6 +36,9 @@ class PlanResult:
     min_gap: np.ndarray  # (K,) metres, smallest hull clearance along it
     cost: np.ndarray  # (K,) cost of each mode's mean sequence before this update
     compute_ms: float
+    cost_to_go: np.ndarray | None = None  # (K,) each mode's cost-to-go (route metres) at the planned-from state
+    progress: np.ndarray | None = None  # (K,) how much of it the optimal trajectory gains over the horizon
+    stalled: np.ndarray | None = None  # (K,) bool, set by the mission's progress watch (planning/progress.py)
 
 
 def resolve_device(device: str) -> str:
@@ -94,6 +97,7 @@ class MppiEnsemble:
         self.t = torch.arange(1, self.H + 1, dtype=f32, device=dev) * self.dt
         self.U = torch.zeros(4, self.K, self.H, dtype=f32, device=dev)  # learned on top of the bias
         self.yaw_goal = float(math.atan2(mission.n_long[1], mission.n_long[0]))
+        self.route_tables = None  # planning/routes.py: each mode's cost-to-go and route frame (set below)
         self._last_time: float | None = None
         self._shift_s: float | None = None
         self.refresh_mode_params()
@@ -121,9 +125,37 @@ class MppiEnsemble:
             bias_w.append([a[0], a[1], a[2], br])
         decay = self.cfg.bias_gamma ** torch.arange(self.H, dtype=f32, device=dev)
         self.bias = torch.tensor(bias_w, dtype=f32, device=dev).T[:, :, None] * decay  # (4, K, H)
+        self._bias_mission = np.array([mc.bias for mc in mcs], dtype=np.float64)  # (K, 4), rotated per step
+        self._decay_np = decay.cpu().numpy().astype(np.float64)
+        self._refresh_routes(mcs)
         self.guide = EnsembleGuide(
             [MODES[i].key for i in self.modes], mcs, [mc.v_max_mps for mc in mcs], self.t, self.H * self.dt, self.m
         )
+
+    def _refresh_routes(self, mcs) -> None:
+        """Each mode's route and cost-to-go (planning/routes.py, cached); hugs read e_lat + s_k delta_ref
+        from their route so that eq. 8's target s_k delta_ref is the route itself."""
+        if not self.cfg.routes.enabled:
+            self.route_tables = None
+            return
+        from .route_tables import RouteTables
+        from .routes import mode_routes, side_of
+
+        keys = [MODES[i].key for i in self.modes]
+        routes = mode_routes(self.cfg, self.modes_cfg, self.esdf, self.mission, self.radius, keys)
+        if self.route_tables is None or any(a is not b for a, b in zip(self.route_tables.routes, routes)):
+            self.route_tables = RouteTables(routes, self.esdf, self.device)
+        shift = [side_of(k) * getattr(mc, "delta_ref_m", 0.0) for k, mc in zip(keys, mcs)]
+        self._e_shift = torch.tensor(shift, dtype=torch.float32, device=self.device)[:, None, None]
+
+    def _route_bias(self, p0: np.ndarray) -> None:
+        """eq. 11's mu_bias in each mode's route frame at the drone: a_long along the route's tangent."""
+        fr = self.route_tables.frames_np(p0)  # (K, C)
+        n = np.maximum(np.hypot(fr[:, 2], fr[:, 3]), 1e-9)
+        hx, hy = fr[:, 2] / n, fr[:, 3] / n
+        b = self._bias_mission
+        world = np.stack([b[:, 0] * hx - b[:, 1] * hy, b[:, 0] * hy + b[:, 1] * hx, b[:, 2], b[:, 3]])  # (4, K)
+        self.bias = torch.from_numpy((world[:, :, None] * self._decay_np).astype(np.float32)).to(self.device)
 
     # --- one iteration -----------------------------------------------------------------------------
 
@@ -152,25 +184,51 @@ class MppiEnsemble:
         """Cost (K, S) of control sequences u (4, K, S, H) from state x0 (7,) at altitude z_now."""
         p, v, yaw, steps = rollout(x0, u, self.dt, with_steps=True)
         nav, col = self.cfg.nav, self.cfg.collision
-        d = self.esdf.query_planar(p)
+        i0, f, cell = self.esdf.locate(p)
+        d = self.esdf.lookup(i0, f, cell, p.shape[1:])
         g = self._goal - p
         dist_h = torch.hypot(g[0], g[1])
-        dist = torch.hypot(dist_h, g[2])
-        r = costs.RolloutBatch(
-            p=p,
-            v=v,
-            yaw=yaw,
-            d=d,
-            gap=d - self.radius,
-            e_lat=torch.addmm(self._lat0, self._n_lat, p.view(3, -1)).view(d.shape),
-            speed=sum_components(v * v).sqrt_(),
-            v_long=torch.mm(self._n_long, v.view(3, -1)).view(d.shape),
-            dist_goal=dist,
-            fade=(dist_h * (1.0 / nav.slow_radius_m)).clamp_(max=1.0),
-            t=self.t,
-            to_goal=g,
-            m=self.m,
-        )
+        speed = sum_components(v * v).sqrt_()
+        fade = (dist_h * (1.0 / nav.slow_radius_m)).clamp_(max=1.0)
+        if self.route_tables is not None:
+            # route-relative: J_nav's distance is the mode's cost-to-go, e_lat / n_long / g its route's
+            V, F = self.route_tables.lookup(i0, f, cell, d.shape)
+            e_route, z_route, hx, hy, slope = F
+            dz = p[2] - z_route
+            v_long = v[0] * hx + v[1] * hy
+            r = costs.RolloutBatch(
+                p=p,
+                v=v,
+                yaw=yaw,
+                d=d,
+                gap=d - self.radius,
+                e_lat=e_route + self._e_shift,
+                speed=speed,
+                v_long=v_long,
+                dist_goal=V,
+                fade=fade,
+                t=self.t,
+                e_axis_sq=torch.addcmul(dz * dz, e_route, e_route),
+                v_goal=torch.addcmul(v_long, v[2], slope).mul_(torch.rsqrt(1.0 + slope * slope)),
+                m=self.m,
+                z_route=z_route,
+            )
+        else:
+            r = costs.RolloutBatch(
+                p=p,
+                v=v,
+                yaw=yaw,
+                d=d,
+                gap=d - self.radius,
+                e_lat=torch.addmm(self._lat0, self._n_lat, p.view(3, -1)).view(d.shape),
+                speed=speed,
+                v_long=torch.mm(self._n_long, v.view(3, -1)).view(d.shape),
+                dist_goal=torch.hypot(dist_h, g[2]),
+                fade=fade,
+                t=self.t,
+                to_goal=g,
+                m=self.m,
+            )
         J = costs.nav_cost(
             r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal, nav.w_arrive
         )
@@ -201,6 +259,15 @@ class MppiEnsemble:
         feasible = (min_gap >= self.cfg.collision.feasible_clearance_m) & ~crossing
         return states, min_gap, feasible
 
+    def _progress(self, states: np.ndarray) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """Each mode's cost-to-go at the planned-from state and its decrease along its optimal trajectory."""
+        rt = self.route_tables
+        if rt is None:
+            dist = np.linalg.norm(states[:, [0, -1], 0:3] - self.mission.goal, axis=-1)
+            return dist[:, 0], dist[:, 0] - dist[:, 1]
+        v = rt.values_np(states[:, [0, -1], 0:3])
+        return v[:, 0], v[:, 0] - v[:, 1]
+
     @torch.inference_mode()
     def step(self, state: np.ndarray, now_s: float | None = None) -> PlanResult:
         """One MPPI iteration for every mode from ``state`` = [p, v, yaw] at time ``now_s``."""
@@ -214,6 +281,8 @@ class MppiEnsemble:
         dev = self.device
         x0 = torch.as_tensor(np.asarray(state, dtype=np.float32), device=dev)
         self._d0 = self.esdf.distance_at(state[0:3])
+        if self.route_tables is not None:
+            self._route_bias(np.asarray(state[0:3], dtype=np.float64))
         eps = torch.randn(4, self.K, self.N, self.H, generator=self.gen, device=dev)
         # eq. 11: samples ~ N(U + gamma^t mu_bias, Sigma); U is what MPPI learns on top of the bias
         mean = (self.U + self.bias)[:, :, None]
@@ -226,6 +295,7 @@ class MppiEnsemble:
         # eq. 3 on the effective perturbations (after clamping): sum_n w_n (u_n - mean) = (sum_n w_n u_n) - mean
         self.U = torch.add(self.U, torch.matmul(w[:, None], u)[:, :, 0] - mean[:, :, 0], alpha=self.cfg.step_size)
         states, min_gap, feasible = self._optimal(np.asarray(state, dtype=np.float64))
+        to_go, progress = self._progress(states)
         out = PlanResult(
             modes=list(self.modes),
             states=states,
@@ -234,6 +304,8 @@ class MppiEnsemble:
             min_gap=min_gap,
             cost=S[:, 0].cpu().numpy().astype(np.float64),
             compute_ms=0.0,
+            cost_to_go=to_go,
+            progress=progress,
         )
         out.compute_ms = (_time.perf_counter() - t0) * 1e3
         return out

@@ -84,7 +84,12 @@ class EnsembleGuide:
             J.addcmul_(r.speed, self.w_speed)
         J += self.offset
         for rows, w_axis in self.axis_runs:
-            J[rows].addcmul_(costs.axis_deviation_sq(r.p[:, rows], r.e_lat[rows], self.m), w_axis)
+            e_sq = (
+                costs.axis_deviation_sq(r.p[:, rows], r.e_lat[rows], self.m)
+                if r.e_axis_sq is None
+                else r.e_axis_sq[rows]
+            )
+            J[rows].addcmul_(e_sq, w_axis)
         for rows, ref, wrong_way, w_trk, w_barr in self.hug_runs:
             e_lat = r.e_lat[rows]
             err = e_lat - ref
@@ -95,15 +100,20 @@ class EnsembleGuide:
             J[k].add_(torch.clamp(r.d[k], max=mc.d_max_m), alpha=-mc.w_clr)
         if self.high_fly is not None:
             k, mc = self.high_fly
+            z_cruise = mc.z_ref_m if r.z_route is None else r.z_route[k]  # the route's altitude, when routed
             z_ref = costs.high_fly_reference(
-                z_now, mc.z_ref_m, z_goal, dist_goal_h[k], self.t, mc.z_ramp_s, mc.descend_radius_m
+                z_now, z_cruise, z_goal, dist_goal_h[k], self.t, mc.z_ramp_s, mc.descend_radius_m
             )
             dz = r.p[2, k] - z_ref
             J[k].addcmul_(dz, dz, value=mc.w_z)
         if self.aggressive is not None:
             k, mc = self.aggressive
-            to_goal = None if r.to_goal is None else r.to_goal[:, k]
-            J[k].add_(costs.goal_speed(r.p[:, k], r.v[:, k], r.dist_goal[k], self.m, to_goal), alpha=-mc.beta)
+            if r.v_goal is not None:
+                v_goal = r.v_goal[k]
+            else:
+                to_goal = None if r.to_goal is None else r.to_goal[:, k]
+                v_goal = costs.goal_speed(r.p[:, k], r.v[:, k], r.dist_goal[k], self.m, to_goal)
+            J[k].add_(v_goal, alpha=-mc.beta)
             short = (mc.eps_loose_m - r.gap[k]).clamp_(min=0.0)
             J[k].addcmul_(short, short, value=mc.w_soft)
         return J

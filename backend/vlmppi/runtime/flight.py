@@ -165,6 +165,10 @@ def summarize(result: FlightResult, scene: Scene, esdf: Esdf, settings: Settings
         out["contact_with"] = result.contact
     out.update(flight_summary(t, p, v, scene.mission, esdf, settings.vehicle.radius_m))
     out["planner_ms_median"] = round(statistics.median(result.planner_ms), 3) if result.planner_ms else 0.0
+    flown = {MODES[s.mode].key for s in result.track}
+    out["stalls"] = sum(1 for e in result.events if e["kind"] == "stall" and e["mode"] in flown)
+    out["recoveries"] = sum(1 for e in result.events if e["kind"] == "recovered" and e["mode"] in flown)
+    out["route_fallback"] = "; ".join(r["reason"] for r in result.routes if r["fallback"] and r["key"] in flown)
     return out
 
 

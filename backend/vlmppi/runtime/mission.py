@@ -15,8 +15,10 @@ from ..config import Settings
 from ..control.pid import PidTracker, Reference
 from ..modes import MODES
 from ..planning.ensemble import MppiEnsemble, PlanResult
+from ..planning.progress import ProgressWatch, recovery_path
 from ..vehicle.base import Vehicle, VehicleState
 from ..world.esdf import Esdf
+from ..world.landing import landing_reference, plan_landing
 from ..world.scene import Scene
 from .clock import SimClock
 from .recording import NullRecorder
@@ -39,6 +41,8 @@ class FlightResult:
     contact: str | None = None
     modes: list[dict] = field(default_factory=list)  # timeline of selected modes: {t, key, source}
     decisions: list[dict] = field(default_factory=list)  # the selector log
+    events: list[dict] = field(default_factory=list)  # progress watch: {t, kind: stall | recovered, mode, message}
+    routes: list[dict] = field(default_factory=list)  # each mode's route: exists, fallback, reason, length
 
     @property
     def reached_goal(self) -> bool:
@@ -88,16 +92,66 @@ class MissionLoop:
         self.enabled = [True] * len(MODES)  # modes on the selector's menu
         self.land_z = float(self.scene.bounds()[0][2]) + 0.15
         self.timeline: list[dict] = [{"t": 0.0, "key": MODES[self.mode].key, "source": self.mode_source}]
+        # the progress watch (planning/progress.py): stalls and recoveries, and the flown mode's recovery
+        pc = s.planning
+        self.watch = ProgressWatch(self.planner.modes, pc.stall_s, pc.stall_progress_m, s.mission.goal_radius_m + 0.3)
+        self.events: list[dict] = []
+        self.recovery: dict | None = None  # {row, t0, reference} while the flown mode recovers
+        self._routes_noted = False
+        self.landing: Reference | None = None  # the descent (world/landing.py) while landing
+        self.land_floor_z = self.land_z
+        self._at_rest_since: float | None = None
 
     @property
     def row(self) -> int:
         return self.planner.modes.index(self.mode)
 
     def reference(self) -> Reference:
+        if self.flight_state == "landing" and self.landing is not None:
+            return self.landing
         if self.flight_state in ("waiting", "holding", "landing", "landed"):
             hover = np.concatenate([self.hold_point, [0.0, 0.0, 0.0], [self._hold_yaw]])
             return Reference(t0=0.0, times=np.array([0.0, 1e9]), states=np.stack([hover, hover]))
+        if self.recovery is not None and self.recovery["row"] == self.row:
+            return self.recovery["reference"]
         return Reference(t0=self.plan_t, times=self.plan.times, states=self.plan.states[self.row])
+
+    # --- the progress watch -----------------------------------------------------------------------
+
+    def route_info(self) -> list[dict]:
+        rt = self.planner.route_tables
+        return [] if rt is None else [r.info() for r in rt.routes]
+
+    def _event(self, t: float, kind: str, mode: str, message: str, warn: bool) -> None:
+        self.events.append({"t": round(t, 3), "kind": kind, "mode": mode, "message": message})
+        self.recorder.event(t, message, warn=warn)
+
+    def _watch(self, st: VehicleState) -> None:
+        """Stalls and recoveries; a stalled mode's nominal restarts, the flown one descends its cost-to-go."""
+        plan, pc = self.plan, self.settings.planning
+        if not self._routes_noted:  # the modes whose route is a fallback, once, into the record and the events
+            self._routes_noted = True
+            for r in self.route_info():
+                if r["fallback"]:
+                    self._event(st.t, "fallback", r["key"], f"{r['key']} route fallback: {r['reason']}", True)
+        flying = self.flight_state == "flying"
+        for e in self.watch.update(st.t, plan.cost_to_go, plan.progress, self.row, flying):
+            self._event(e.t, e.kind, e.mode, e.message, e.kind == "stall")
+            row = [MODES[i].key for i in self.planner.modes].index(e.mode)
+            if e.kind == "stall":
+                self.planner.U[:, row] = 0.0  # restart its nominal sequence from the bias alone
+                rt = self.planner.route_tables
+                if row == self.row and rt is not None and rt.routes[row].exists:
+                    times, states = recovery_path(rt, row, st.p, st.yaw, pc.recover_speed_mps, pc.recover_s)
+                    self.recovery = {"row": row, "t0": st.t, "reference": Reference(st.t, times, states)}
+        if self.recovery is not None:
+            if not flying or self.recovery["row"] != self.row or st.t - self.recovery["t0"] >= pc.recover_s:
+                self.planner.U[:, self.recovery["row"]] = 0.0
+                self.recovery = None
+            else:  # the candidate shown for the flown mode is what it flies
+                ref = self.recovery["reference"]
+                plan.states[self.row] = np.array([ref.sample(st.t + tau) for tau in plan.times])
+        plan.stalled = self.watch.stalled.copy()
 
     # --- mode changes -------------------------------------------------------------------------------
 
@@ -120,12 +174,28 @@ class MissionLoop:
             if self.grounding is not None:
                 self.grounding.clear_hold()
 
-    def land(self, st: VehicleState) -> None:
-        """Descend where we are and stop just above the floor (touching it would count as contact)."""
-        if self.flight_state not in ("landing", "landed"):
-            self.hold_point = np.array([st.p[0], st.p[1], self.land_z])
-            self._hold_yaw = st.yaw
-            self.flight_state = "landing"
+    def land(self, st: VehicleState) -> str | None:
+        """Safe land (world/landing.py): down at <= landing speed onto free floor below, or first sideways
+        to the nearest free spot; refused (the drone holds, the reason returned) when there is none."""
+        if self.flight_state in ("landing", "landed"):
+            return None
+        s = self.settings
+        plan = plan_landing(self.esdf, st.p, s.vehicle.radius_m, rest_height_m=0.0)
+        if not plan.ok:
+            self.hold(st, f"land refused: {plan.reason}", kind="operator")
+            return plan.reason
+        times, states = landing_reference(plan, 0.5, s.mission.land_speed_mps, st.yaw)
+        self.landing = Reference(t0=st.t, times=times, states=states)
+        self.land_floor_z = plan.floor_z
+        self.hold_point, self._hold_yaw = plan.waypoints[-1].copy(), st.yaw
+        self.flight_state = "landing"
+        self.hold_kind, self.hold_reason = (
+            None,
+            f"landing: moves {plan.moved_m:.1f} m to free floor" if plan.moved_m else "",
+        )
+        if hasattr(self.vehicle, "allow_touchdown"):
+            self.vehicle.allow_touchdown(plan.floor_z + 0.08)
+        return None
 
     def lock(self, index: int | None, t: float) -> None:
         """Operator lock of a mode (bypassing the selector), or None to return to automatic selection."""
@@ -172,7 +242,7 @@ class MissionLoop:
         m = self.scene.mission
         candidates = Candidates(
             states=cand.states,
-            feasible=cand.feasible & np.array(self.enabled),
+            feasible=cand.feasible & np.array(self.enabled) & ~self.watch.stalled,  # a stalled mode is not offered
             min_gap=cand.min_gap,
             mission_start=m.start,
             n_lat=m.n_lat,
@@ -200,6 +270,7 @@ class MissionLoop:
             self.plan = self.planner.step(st.x, now_s=st.t)
             self.plan_t = st.t
             self.planner_ms.append(self.plan.compute_ms)
+            self._watch(st)
             self.recorder.plan(st.t, self.plan, self.enabled, self.mode)
             if self.grounding is not None:
                 self._ground(st)
@@ -220,9 +291,15 @@ class MissionLoop:
         slow = np.linalg.norm(st.v) < m.goal_speed_mps
         if self.flight_state == "flying" and np.linalg.norm(st.p - self.scene.mission.goal) < m.goal_radius_m and slow:
             self.outcome = "goal"
-        elif self.flight_state == "landing" and abs(st.p[2] - self.land_z) < 0.08 and slow:
-            self.flight_state = "landed"
-            self.outcome = "landed"
+        elif self.flight_state == "landing":  # landed only at rest on the floor
+            down = getattr(self.vehicle, "touched_down", False) or st.p[2] - self.land_floor_z < 0.06
+            if down and np.linalg.norm(st.v) < 0.05:
+                self._at_rest_since = st.t if self._at_rest_since is None else self._at_rest_since
+                if st.t - self._at_rest_since >= 0.5:
+                    self.flight_state = "landed"
+                    self.outcome = "landed"
+            else:
+                self._at_rest_since = None
         elif st.t >= m.timeout_s:
             self.outcome = "timeout"
 
@@ -264,6 +341,9 @@ class MissionLoop:
             "instruction": g.instruction if g is not None else None,
             "planner_ms": round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
             "selector": selector,
+            "stalled": [MODES[k].key for k, bad in zip(self.planner.modes, self.watch.stalled) if bad],
+            "recovering": None if self.recovery is None else MODES[self.planner.modes[self.recovery["row"]]].key,
+            "route_fallbacks": {r["key"]: r["reason"] for r in self.route_info() if r["fallback"]},
         }
 
     def finish(self, if_unfinished: str = "aborted") -> FlightResult:
@@ -284,6 +364,8 @@ class MissionLoop:
             contact=getattr(self.vehicle, "contact_geom", None),
             modes=self.timeline,
             decisions=decisions,
+            events=self.events,
+            routes=self.route_info(),
         )
         self.recorder.telemetry(self.telemetry(st))
         self.recorder.close(

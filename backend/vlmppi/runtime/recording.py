@@ -378,6 +378,7 @@ class FlightRecorder:
                 "t": round(float(t), 4),
                 "modes": list(plan.modes),
                 "feasible": [bool(x) for x in plan.feasible],
+                "stalled": [bool(x) for x in (plan.stalled if plan.stalled is not None else plan.feasible * False)],
                 "enabled": [bool(x) for x in enabled],
                 "min_gap": np.round(plan.min_gap, 3).tolist(),
                 "selected": int(selected),
@@ -388,7 +389,7 @@ class FlightRecorder:
         )
         lines = []
         for row, k in enumerate(plan.modes):
-            ok = bool(plan.feasible[row]) and enabled[k]
+            ok = bool(plan.feasible[row]) and enabled[k] and not (plan.stalled is not None and plan.stalled[row])
             lines.append(
                 fm.LinePrimitive(
                     type=fm.LinePrimitiveLineType.LineStrip,
@@ -467,6 +468,11 @@ class FlightRecorder:
             f"operator {command} {json.dumps(args) if args else ''}".strip() + ("" if ok else f": {message}"),
             warn=not ok,
         )
+
+    @_safe
+    def event(self, t: float, text: str, warn: bool = False) -> None:
+        """A planner event (a stall, a recovery, a route fallback) on /log."""
+        self._event(t, text, warn)
 
     def _event(self, t: float, text: str, warn: bool = False) -> None:
         from foxglove import messages as fm

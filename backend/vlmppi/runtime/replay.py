@@ -197,7 +197,9 @@ class ReplayService(FrameSource):
         plan = self.plans.at(t)
         candidates = []
         if plan is not None:
-            candidates = candidates_out(plan["modes"], np.asarray(plan["points"]), plan["feasible"], plan["enabled"])
+            candidates = candidates_out(
+                plan["modes"], np.asarray(plan["points"]), plan["feasible"], plan["enabled"], plan.get("stalled")
+            )
         fi = self.frames.index(t)
         if fi >= 0 and fi != self._shown_frame:
             self._shown_frame = fi

@@ -188,7 +188,7 @@ class MissionService(FrameSource):
         if plan is not None:
             for row, k in enumerate(plan.modes):
                 cands[k] = plan.states[row, :, 0:3]
-                feas[k] = bool(plan.feasible[row]) and loop.enabled[k]
+                feas[k] = bool(plan.feasible[row]) and loop.enabled[k] and not loop.watch.stalled[row]
         overlay = fpv_overlay(
             image, cands, feas, st.R, st.p, self.camera, self.settings.camera.line_width_px, highlight=loop.mode
         )
@@ -217,8 +217,9 @@ class MissionService(FrameSource):
             self.selector.name,
             self.selector.reads_image,
             g.decisions[-1].as_dict() if g.decisions else None,
-            [] if plan is None else candidates_out(plan.modes, plan.states, plan.feasible, loop.enabled),
+            [] if plan is None else candidates_out(plan.modes, plan.states, plan.feasible, loop.enabled, plan.stalled),
             self._frame_id,
+            events=loop.events,
         )
 
     def snapshot(self) -> dict:
@@ -327,7 +328,9 @@ class MissionService(FrameSource):
     def land(self) -> str:
         def fn():
             self._require_flying()
-            self.loop.land(self.loop.vehicle.state())
+            refused = self.loop.land(self.loop.vehicle.state())
+            if refused:
+                raise CommandError(f"land refused: {refused}; the drone holds")
             return self.loop.flight_state
 
         return self._recorded("land", {}, fn)

@@ -31,9 +31,10 @@ def mode_out(settings, index: int, enabled: bool) -> dict:
     }
 
 
-def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> list[dict]:
+def candidates_out(modes: list[int], states, feasible, enabled: list[bool], stalled=None) -> list[dict]:
     """Each mode's optimal trajectory for the page and the 3D view (every second waypoint is enough)."""
     out = []
+    stalled = [False] * len(modes) if stalled is None else stalled
     for row, k in enumerate(modes):
         pts = np.asarray(states[row])[::2, 0:3]
         out.append(
@@ -43,6 +44,7 @@ def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> l
                 "colour": MODES[k].colour,
                 "feasible": bool(feasible[row]),
                 "enabled": bool(enabled[k]),
+                "stalled": bool(stalled[row]),
                 "points": np.round(pts, 3).tolist(),
             }
         )
@@ -61,6 +63,7 @@ def console_snapshot(
     candidates: list[dict],
     fpv_frame: int,
     replay: dict | None = None,
+    events: list[dict] | None = None,
 ) -> dict:
     """``tel`` is MissionLoop.telemetry (or its record); the rest is what the console adds around it."""
     sel = tel.get("selector") or {"status": "idle", "latency_estimate_s": 0.0, "failures_in_row": 0}
@@ -100,6 +103,13 @@ def console_snapshot(
         },
     )
     snap["t"] = round(float(snap["t"]), 3)
+    # the progress watch and the modes' routes (planning/progress.py, planning/routes.py)
+    snap.update(
+        stalled=tel.get("stalled", []),
+        recovering=tel.get("recovering"),
+        route_fallbacks=tel.get("route_fallbacks", {}),
+        events=list(events or [])[-50:],
+    )
     if replay is not None:
         snap["replay"] = replay
     return snap

@@ -60,6 +60,7 @@ class Candidate(BaseModel):
     colour: str
     feasible: bool
     enabled: bool
+    stalled: bool = Field(False, description="no progress for planning.stall_s: not offered to the selector")
     points: list[Vec3] = Field(description="world waypoints of the mode's optimal trajectory")
 
 
@@ -90,6 +91,15 @@ class ReplayControl(BaseModel):
     speed: float | None = Field(None, gt=0, le=64, description="replay speed x real time")
 
 
+class PlannerEvent(BaseModel):
+    """A progress-watch or route event: a mode stalled, recovered, or flies a fallback route."""
+
+    t: float
+    kind: Literal["stall", "recovered", "fallback"]
+    mode: str
+    message: str
+
+
 class Telemetry(BaseModel):
     """One snapshot of the mission: what /api/state returns and /ws/telemetry streams."""
 
@@ -115,6 +125,10 @@ class Telemetry(BaseModel):
     fpv_frame: int = Field(description="id of the latest FPV frame, 0 when none was rendered")
     planner_ms: float
     replay: ReplayState | None = Field(None, description="present when the console replays a record")
+    stalled: list[str] = Field([], description="keys of the modes the progress watch holds stalled")
+    recovering: str | None = Field(None, description="the flown mode while it descends its cost-to-go after a stall")
+    route_fallbacks: dict[str, str] = Field({}, description="mode key -> why its route cannot keep its character")
+    events: list[PlannerEvent] = Field([], description="the latest stalls, recoveries and route fallbacks")
 
 
 class StartRequest(BaseModel):
@@ -167,6 +181,7 @@ MESSAGES = {
     "ErrorOut": ErrorOut,
     "ReplayState": ReplayState,
     "ReplayControl": ReplayControl,
+    "PlannerEvent": PlannerEvent,
 }
 
 

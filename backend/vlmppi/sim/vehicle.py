@@ -30,6 +30,8 @@ class MujocoVehicle:
         self._drone_geoms = set(int(g) for g in self.sim.drone_geom_ids)
         self._collided = False
         self.contact_geom: str | None = None
+        self._touchdown_z: float | None = None  # landing: floor contacts below this height are a touchdown
+        self.touched_down = False
         self._renderer = None
         hover = mass * 9.81 / 4
         self.data.ctrl[self.sim.actuator_ids] = hover
@@ -60,6 +62,10 @@ class MujocoVehicle:
         for i in range(d.ncon):
             g1, g2 = int(d.contact.geom1[i]), int(d.contact.geom2[i])
             if (g1 in self._drone_geoms) != (g2 in self._drone_geoms):
+                low = self._touchdown_z is not None and d.contact.pos[i][2] <= self._touchdown_z
+                if low and abs(d.contact.frame[i][2]) > 0.85:  # a level surface under the drone: the floor
+                    self.touched_down = True
+                    continue
                 other = g2 if g1 in self._drone_geoms else g1
                 self._collided = True
                 self.contact_geom = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_GEOM, other) or f"#{other}"
@@ -72,6 +78,10 @@ class MujocoVehicle:
 
     def collided(self) -> bool:
         return self._collided
+
+    def allow_touchdown(self, z_max: float) -> None:
+        """Landing: contacts with a level surface below z_max are the touchdown, not a collision."""
+        self._touchdown_z = float(z_max)
 
     def status(self) -> VehicleStatus:
         return VehicleStatus(kind="sim", armed=True, autopilot_mode="sim")

@@ -73,6 +73,17 @@ class Esdf:
         self._strides = torch.tensor([ny * nz, nz, 1], dtype=torch.float32, device=self.device)
 
     @property
+    def key(self) -> str:
+        """A hash of the grid (what cached fields derived from it are keyed by)."""
+        if getattr(self, "_key", None) is None:
+            import hashlib
+
+            h = hashlib.sha256(np.ascontiguousarray(self.grid).tobytes())
+            h.update(np.asarray([*self.origin, self.voxel], dtype=np.float64).tobytes())
+            self._key = h.hexdigest()[:24]
+        return self._key
+
+    @property
     def lo(self) -> np.ndarray:
         return self.origin
 
@@ -89,18 +100,27 @@ class Esdf:
 
     def query_planar(self, p: torch.Tensor) -> torch.Tensor:
         """The same lookup for points given components first, p (3, ...) (the planner's layout)."""
+        return self.lookup(*self.locate(p), p.shape[1:])
+
+    def locate(self, p: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """The grid cell of points p (3, ...): the lower corner's index i0 (3, ...) as floats, the fraction
+        f (3, ...) within the cell, and the cell's row (M,) int32; tables on the same grid reuse them."""
         extra = (1,) * (p.dim() - 1)
         idx = (p - self._origin.view(3, *extra)) * (1.0 / self.voxel)
         idx = torch.minimum(idx.clamp_(min=0.0), self._hi.view(3, *extra))
         i0 = idx.floor()
         f = idx - i0
-        cell = torch.mm(self._strides[None], i0.reshape(3, -1)).int()  # row of each point's cell, (1, M)
-        v = self._t_cells.index_select(0, cell[0]).T  # (8, M), corners [x][y][z]
+        cell = torch.mm(self._strides[None], i0.reshape(3, -1)).int()[0]  # row of each point's cell, (M,)
+        return i0, f, cell
+
+    def lookup(self, i0: torch.Tensor, f: torch.Tensor, cell: torch.Tensor, shape) -> torch.Tensor:
+        """The trilinear signed distance from ``locate``'s cells."""
+        v = self._t_cells.index_select(0, cell).T  # (8, M), corners [x][y][z]
         # the lerps run corner-major into a contiguous (4, M): left to itself torch would keep the
         # gather's (M, 8) layout, whose rows of four cost 2.5x as much (88 us vs 35 us at 6x128x32)
-        v = torch.lerp(v[0:4], v[4:8], f[0].reshape(-1), out=p.new_empty(4, v.shape[1]))
+        v = torch.lerp(v[0:4], v[4:8], f[0].reshape(-1), out=f.new_empty(4, v.shape[1]))
         v = torch.lerp(v[0:2], v[2:4], f[1].reshape(-1))
-        return torch.lerp(v[0], v[1], f[2].reshape(-1)).view(p.shape[1:])
+        return torch.lerp(v[0], v[1], f[2].reshape(-1)).view(shape)
 
     def distance_at(self, p) -> float:
         """The same trilinear value for one point, in plain numpy (a torch call costs ~0.1 ms of overhead)."""

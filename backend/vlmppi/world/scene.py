@@ -171,10 +171,12 @@ def static_geoms(model: mujoco.MjModel, data: mujoco.MjData, skip_body_ids: set[
 def load_scene(scene: str, scenes_dir: Path, start: str | None = None, goal: str | None = None) -> Scene:
     """A bundled scene by name, or an MJCF path; start/goal ("x,y,z") override or supply the mission."""
     candidate = Path(scene)
+    if candidate.is_dir() and (candidate / "scene.xml").is_file():  # a scene folder (e.g. a generated room)
+        candidate = candidate / "scene.xml"
     if candidate.suffix.lower() == ".xml" or candidate.is_file():
         path = candidate.resolve()
-        name = path.stem
-        mission_file = None
+        name = path.parent.name if path.name == "scene.xml" else path.stem
+        mission_file = path.with_name("mission.yaml")  # a mission beside the file, as in a scene folder
     else:
         folder = Path(scenes_dir) / scene
         if not (folder / "scene.xml").is_file():
