@@ -180,6 +180,11 @@ class MppiEnsemble:
         self.U.zero_()
         self._last_time = None
 
+    @torch.inference_mode()
+    def reset_mode(self, row: int) -> None:
+        """Restart one mode's nominal sequence from its bias alone (after a stall)."""
+        self.U[:, row] = 0.0
+
     def _score(self, x0: torch.Tensor, u: torch.Tensor, z_now: float) -> torch.Tensor:
         """Cost (K, S) of control sequences u (4, K, S, H) from state x0 (7,) at altitude z_now."""
         p, v, yaw, steps = rollout(x0, u, self.dt, with_steps=True)

@@ -139,14 +139,14 @@ class MissionLoop:
             self._event(e.t, e.kind, e.mode, e.message, e.kind == "stall")
             row = [MODES[i].key for i in self.planner.modes].index(e.mode)
             if e.kind == "stall":
-                self.planner.U[:, row] = 0.0  # restart its nominal sequence from the bias alone
+                self.planner.reset_mode(row)  # restart its nominal sequence from the bias alone
                 rt = self.planner.route_tables
                 if row == self.row and rt is not None and rt.routes[row].exists:
                     times, states = recovery_path(rt, row, st.p, st.yaw, pc.recover_speed_mps, pc.recover_s)
                     self.recovery = {"row": row, "t0": st.t, "reference": Reference(st.t, times, states)}
         if self.recovery is not None:
             if not flying or self.recovery["row"] != self.row or st.t - self.recovery["t0"] >= pc.recover_s:
-                self.planner.U[:, self.recovery["row"]] = 0.0
+                self.planner.reset_mode(self.recovery["row"])
                 self.recovery = None
             else:  # the candidate shown for the flown mode is what it flies
                 ref = self.recovery["reference"]
