@@ -42,7 +42,19 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
         )
 
     N, H = settings.planning.num_samples, settings.planning.horizon
-    paper = _time_steps([ens(N, H)], x, iterations)
+    routed = ens(N, H)
+    # the same step without the modes' routes (J_nav and the guides on the straight start-goal line, as
+    # before planning/routes.py), step for step alternating with it so a busy machine slows both alike
+    settings.planning.routes.enabled = False
+    line = ens(N, H)
+    settings.planning.routes.enabled = True
+    paper, straight = [], []
+    for i in range(iterations + 20):
+        for pl, out in ((routed, paper), (line, straight)):
+            t0 = time.perf_counter()
+            pl.step(x, now_s=i * 0.05)
+            if i >= 20:
+                out.append((time.perf_counter() - t0) * 1e3)
     separate = _time_steps([ens(N, H, modes=[k]) for k in range(K)], x, iterations)
     large = _time_steps([ens(1024, 64)], x, max(30, iterations // 4), warmup=5)
     med = statistics.median
@@ -58,6 +70,8 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
             "median_ms": round(med(large), 3),
             "state_steps_per_s": round(K * 1024 * 64 / (med(large) / 1e3)),
         },
+        "straight_line": {"median_ms": round(med(straight), 3)},
+        "routes_over_straight_line": round(med(paper) / med(straight), 3),
         "separate": {"median_ms": round(med(separate), 3)},
         "separate_over_batched": round(med(separate) / med(paper), 2),
         "torch_threads": torch.get_num_threads(),
