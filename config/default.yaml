@@ -77,6 +77,43 @@ planning:
     w_margin: 400.0
     # min gap for a candidate to count feasible
     feasible_clearance_m: 0.0
+  routes:
+    # J_nav reads the mode's cost-to-go and the guides its route
+    enabled: true
+    # all modes: ((near_m - gap)_+ / near_m)^2, keep off surfaces
+    w_near: 1.0
+    # gap below which w_near starts to count
+    near_m: 0.3
+    # all but high_fly: (z - z_line)^2 per m^2, go round before over
+    w_alt: 0.5
+    # safe_center: 1 - min(gap, d_max) / d_max
+    w_clear: 1.5
+    # hugs: min((e_lat - s delta_ref)^2, 1) per m^2
+    w_offset: 1.0
+    # hugs: (-s e_lat)_+ per m on the wrong side of the axis
+    w_side: 4.0
+    # high_fly: (z_ref - z)_+^2 per m^2 below the cruise altitude
+    w_high: 2.0
+    # tie rule, all but the hugs: min(e_lat_+, 1 m) per m; near-equal routes keep right
+    tie_weight: 0.03
+    # cost-to-go field: (dist to the route - tube_m)_+^2 per m^2
+    w_tube: 4.0
+    # radius around the route where the cost-to-go adds nothing
+    tube_m: 0.3
+    # a hug's route this far on the wrong side counts
+    fallback_side_m: 0.25
+    # ... over this much route length: fallback
+    fallback_length_m: 0.6
+    # high_fly: route peaks this far below z_ref_m
+    fallback_altitude_m: 0.3
+  # progress watch: a mode without progress this long is stalled
+  stall_s: 4.0
+  # progress = decrease of the mode's cost-to-go; less than this in stall_s is none
+  stall_progress_m: 0.25
+  # a stalled flown mode descends its cost-to-go this fast
+  recover_speed_mps: 0.5
+  # ... for this long, then MPPI takes over again
+  recover_s: 3.0
 modes:
   shortest:
     w_lat: 2.0
@@ -150,6 +187,8 @@ mission:
   goal_radius_m: 0.3
   goal_speed_mps: 0.3
   timeout_s: 60.0
+  # safe land: descent speed onto the floor
+  land_speed_mps: 0.35
 camera:
   width: 640
   height: 480
