@@ -280,7 +280,15 @@ def _eval_campaign(args) -> int:
     settings = _apply_args(Settings(), args)
     try:
         res = run_campaign(
-            settings, folder, args.trials, args.workers, Path(args.out), modes, args.only, progress=not args.json
+            settings,
+            folder,
+            args.trials,
+            args.workers,
+            Path(args.out),
+            modes,
+            args.only,
+            progress=not args.json,
+            partial=args.partial,
         )
     except ValueError as e:
         raise UsageError(str(e)) from None
@@ -451,6 +459,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--scenes", help="a folder of rooms (vlmppi scenes generate): fly every mode in each (--suite modes)"
     )
     e.add_argument("--only", help="with --scenes: only rooms whose mission.yaml has this key true (axis_obstacle)")
+    e.add_argument("--partial", action="store_true", help="with --scenes: report the flights done so far, fly none")
     e.set_defaults(fn=cmd_eval)
 
     gs = sub.add_parser("scenes", help="generated rooms: `vlmppi scenes generate --count N --seed S --out DIR`")

@@ -116,21 +116,30 @@ def run_campaign(
     modes: list[str] | None = None,
     only: str | None = None,
     progress: bool = True,
+    partial: bool = False,
 ) -> dict:
+    """``partial``: fly nothing, report the rooms whose flights out/flights/ already holds (a campaign
+    still running, or cut short)."""
     from ..world.scene import load_scene
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rooms = list_rooms(folder, only)
+    modes = modes or list(KEYS)
+    if partial:
+        done = lambda r: all(  # noqa: E731
+            (out / "flights" / f"{r.name}-{m}-{s}.json").is_file() for m in modes for s in range(trials)
+        )
+        rooms = [r for r in rooms if done(r)]
     if not rooms:
         raise ValueError(
             f"no rooms (folders with scene.xml and mission.yaml{f' and {only}: true' if only else ''}) in {folder}"
         )
-    modes = modes or list(KEYS)
     t0 = time.monotonic()
     sj = settings.model_dump_json()
     threads = 1 if workers > 1 else 0
-    prepared = {p["room"]: p for p in _map(_prepare, [(sj, r, threads) for r in rooms], workers, "routes", progress)}
+    prep_jobs = [(sj, r, threads) for r in rooms]
+    prepared = {p["room"]: p for p in _map(_prepare, prep_jobs, 1 if partial else workers, "routes", progress)}
     (out / "flights").mkdir(exist_ok=True)
     jobs = [(sj, r, m, seed, threads, out) for r in rooms for m in modes for seed in range(trials)]
     flights = _map(_fly, jobs, workers, "flights", progress)
@@ -143,6 +152,7 @@ def run_campaign(
         "rooms_with_route": sum(bool(missions[r.name].get("route_exists", True)) for r in rooms),
         "trials": trials,
         "only": only,
+        "partial": partial,
         "modes": rows,
         "overall": overall,
         "wall_s": round(time.monotonic() - t0, 1),
@@ -259,6 +269,8 @@ def campaign_markdown(rows: list[dict]) -> str:
 def report_markdown(result: dict, rows: list[dict]) -> str:
     o = result["overall"]
     only = f", only rooms with {result['only']}" if result["only"] else ""
+    if result.get("partial"):
+        only += " (partial: the rooms whose flights were all done when this report was made)"
     return "\n".join(
         [
             f"# vlmppi campaign: {result['folder']}",
