@@ -223,3 +223,12 @@ def test_bad_campaign_input_is_one_line_and_exit_2(args, needle):
     assert out.returncode == 2, out.stderr
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and needle in lines[0]
+
+
+def test_the_selectors_menu_says_which_route_is_a_fallback():
+    from vlmppi.grounding.prompt import selection_prompt
+
+    text = selection_prompt("keep left", [0, 1, 3], {2: "route fallback: the left side is blocked"})
+    line = next(x for x in text.splitlines() if x.startswith("2: "))
+    assert "not available now" in line and "the left side is blocked" in line
+    assert "blocked" not in next(x for x in text.splitlines() if x.startswith("3: "))

@@ -237,8 +237,8 @@ def cmd_eval(args) -> int:
 
     if args.scenes:
         return _eval_campaign(args)
-    if args.only:
-        raise UsageError("--only filters the rooms of --scenes DIR")
+    if args.only or args.partial:
+        raise UsageError("--only and --partial work on the rooms of --scenes DIR")
     settings, scene = _load(args)
     if args.trials < 1:
         raise UsageError("--trials must be at least 1")

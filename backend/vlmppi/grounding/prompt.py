@@ -15,7 +15,7 @@ ANSWER_SCHEMA = {
 }
 
 
-def selection_prompt(instruction: str, available: list[int]) -> str:
+def selection_prompt(instruction: str, available: list[int], notes: dict[int, str] | None = None) -> str:
     lines = [
         "You are choosing the flight path of a small indoor drone.",
         "The image is the drone's forward camera view. Candidate trajectories are drawn on it as coloured lines,"
@@ -27,6 +27,8 @@ def selection_prompt(instruction: str, available: list[int]) -> str:
     ]
     for m in MODES:
         note = "" if m.index in available else " (not available now)"
+        if notes and m.index in notes:
+            note += f" ({notes[m.index]})"
         lines.append(f"{m.index}: {m.name} ({m.colour_name} line) - {m.description}{note}")
     lines += [
         "",

@@ -153,7 +153,7 @@ class GroundingScheduler:
             instruction = self.instruction
             self._instruction_changed = False
         available = candidates.available
-        prompt = selection_prompt(instruction, available)
+        prompt = selection_prompt(instruction, available, getattr(candidates, "notes", None))
         overlay = jpeg = None
         if image is not None:
             cand = {k: candidates.states[k, :, 0:3] for k in range(len(candidates.states))}

@@ -247,6 +247,11 @@ class MissionLoop:
             mission_start=m.start,
             n_lat=m.n_lat,
             n_long=m.n_long,
+            notes={  # the menu says which modes fly a fallback route here, and why
+                k: f"route fallback: {r['reason']}"
+                for k, r in zip(self.planner.modes, self.route_info())
+                if r["fallback"]
+            },
         )
         image = None
         if (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):

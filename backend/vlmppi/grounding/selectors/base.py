@@ -31,6 +31,7 @@ class Candidates:
     mission_start: np.ndarray
     n_lat: np.ndarray  # left unit vector of the mission axis
     n_long: np.ndarray
+    notes: dict[int, str] = field(default_factory=dict)  # mode index -> what the menu says of it (a fallback)
 
     @property
     def available(self) -> list[int]:
