@@ -138,13 +138,13 @@ class MppiEnsemble:
         if not self.cfg.routes.enabled:
             self.route_tables = None
             return
-        from .route_tables import RouteTables
+        from .route_tables import route_tables_for
         from .routes import mode_routes, side_of
 
         keys = [MODES[i].key for i in self.modes]
         routes = mode_routes(self.cfg, self.modes_cfg, self.esdf, self.mission, self.radius, keys)
         if self.route_tables is None or any(a is not b for a, b in zip(self.route_tables.routes, routes)):
-            self.route_tables = RouteTables(routes, self.esdf, self.device)
+            self.route_tables = route_tables_for(routes, self.esdf, self.device)
         shift = [side_of(k) * getattr(mc, "delta_ref_m", 0.0) for k, mc in zip(keys, mcs)]
         self._e_shift = torch.tensor(shift, dtype=torch.float32, device=self.device)[:, None, None]
 

@@ -36,6 +36,21 @@ def _frame_rows(f: torch.Tensor) -> torch.Tensor:
     return torch.cat([e, rest], dim=-1).reshape(-1, 4 + C - 1)
 
 
+_SHARED: list = []  # the last two tables built: the planner and the query planner of a flight share one
+
+
+def route_tables_for(routes: list[ModeRoute], esdf: Esdf, device: str = "cpu") -> RouteTables:
+    """RouteTables for these routes, shared with any ensemble that already built them (60 MB a copy)."""
+    for rt in _SHARED:
+        same = rt.esdf is esdf and rt.device == device and len(rt.routes) == len(routes)
+        if same and all(a is b for a, b in zip(rt.routes, routes)):
+            return rt
+    rt = RouteTables(routes, esdf, device)
+    _SHARED.insert(0, rt)
+    del _SHARED[2:]
+    return rt
+
+
 class RouteTables:
     """The cost-to-go and route frame of K modes (rows in the ensemble's order)."""
 
