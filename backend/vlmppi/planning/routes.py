@@ -227,7 +227,6 @@ def route_frame(points: np.ndarray, esdf: Esdf) -> np.ndarray:
     """(nx, ny, 5): e_lat (+ left), the route's altitude, horizontal tangent (hx, hy) and slope at the
     route point nearest each horizontal grid node."""
     q = resample(points, 0.02) if len(points) > 1 else np.repeat(points[:1], 2, axis=0)
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(q[:, :2], axis=0), axis=1))])
     n = len(q)
     w = max(1, int(round(0.3 / 0.02)))  # tangent over +-0.3 m of route
     a, b = np.clip(np.arange(n) - w, 0, n - 1), np.clip(np.arange(n) + w, 0, n - 1)
@@ -246,7 +245,6 @@ def route_frame(points: np.ndarray, esdf: Esdf) -> np.ndarray:
     _, i = cKDTree(q[:, :2]).query(np.stack([X.ravel(), Y.ravel()], axis=1))
     i = i.reshape(X.shape)
     e = hx[i] * (Y - q[i, 1]) - hy[i] * (X - q[i, 0])
-    del s
     return np.stack([e, q[i, 2], hx[i], hy[i], slope[i]], axis=-1).astype(np.float32)
 
 

@@ -50,7 +50,6 @@ def plan_landing(
     room = g[:, :, k_lo : k_now + 1].min(axis=2)
     landable = (np.abs(surf - floor_z) < 0.06) & (room >= radius_m + clear_m)
     touch = lambda xy: np.array([xy[0], xy[1], floor_z + rest_height_m])  # noqa: E731
-    i, j = np.clip(np.round((p[:2] - o[:2]) / vox).astype(int), 0, [nx - 1, ny - 1])
     if _column_free(esdf, p, floor_z, radius_m + clear_m):
         return LandingPlan(True, "", floor_z, np.stack([p, touch(p[:2])]))
     # the nearest landable column reachable in a straight line at this altitude
@@ -65,7 +64,6 @@ def plan_landing(
         spot = np.array([xy[n, 0], xy[n, 1], p[2]])
         if _segment_free(esdf, p, spot, radius_m + clear_m) and _column_free(esdf, spot, floor_z, radius_m + clear_m):
             return LandingPlan(True, "", floor_z, np.stack([p, spot, touch(spot[:2])]), float(dist[n]))
-    del i, j
     return LandingPlan(
         False,
         f"no free floor below the drone or within {search_m:.1f} m it can reach at {p[2]:.2f} m: holding",
