@@ -63,6 +63,7 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
             "shape": [K, N, H],
             "median_ms": round(med(paper), 3),
             "p90_ms": round(float(np.percentile(paper, 90)), 3),
+            "min_ms": round(min(paper), 3),
             "state_steps_per_s": round(K * N * H / (med(paper) / 1e3)),
         },
         "large": {
@@ -70,8 +71,10 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
             "median_ms": round(med(large), 3),
             "state_steps_per_s": round(K * 1024 * 64 / (med(large) / 1e3)),
         },
-        "straight_line": {"median_ms": round(med(straight), 3)},
+        "straight_line": {"median_ms": round(med(straight), 3), "min_ms": round(min(straight), 3)},
         "routes_over_straight_line": round(med(paper) / med(straight), 3),
+        # the fastest step of each is what a busy machine disturbs least
+        "routes_over_straight_line_min": round(min(paper) / min(straight), 3),
         "separate": {"median_ms": round(med(separate), 3)},
         "separate_over_batched": round(med(separate) / med(paper), 2),
         "torch_threads": torch.get_num_threads(),
