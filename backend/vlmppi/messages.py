@@ -110,6 +110,9 @@ class FlightTelemetry(BaseModel):
     instruction: str | None = None
     planner_ms: float = Field(0.0, description="compute time of the last MPPI step")
     selector: SelectorTelemetry | None = Field(None, description="absent when the flight has no selector (fly --mode)")
+    stalled: list[str] = Field([], description="keys of the modes the progress watch holds stalled")
+    recovering: str | None = Field(None, description="the flown mode while it descends its cost-to-go after a stall")
+    route_fallbacks: dict[str, str] = Field({}, description="mode key -> why its route cannot keep its character")
     vehicle: VehicleStatusOut | None = Field(None, description="link, arming, autopilot mode, battery")
     safety: SafetyOut | None = Field(None, description="the safety layer, when one wraps the vehicle")
     camera: CameraOut | None = Field(None, description="present when the FPV comes from a stream")
@@ -162,6 +165,7 @@ class Candidate(BaseModel):
     colour: str
     feasible: bool
     enabled: bool
+    stalled: bool = Field(False, description="no progress for planning.stall_s: not offered to the selector")
     points: list[Vec3] = Field(description="world waypoints of the mode's optimal trajectory")
 
 
@@ -171,6 +175,7 @@ class Plan(BaseModel):
     t: float
     modes: list[int] = Field(description="mode index of each row")
     feasible: list[bool]
+    stalled: list[bool] = Field([], description="held stalled by the progress watch, by row")
     enabled: list[bool] = Field(description="on the selector's menu, by mode index")
     min_gap: list[float] = Field(description="smallest hull clearance along each trajectory, metres")
     selected: int = Field(description="the mode index being flown")
@@ -189,6 +194,15 @@ class OperatorCommand(BaseModel):
     args: dict = Field(default_factory=dict)
     ok: bool
     message: str = ""
+
+
+class PlannerEvent(BaseModel):
+    """A progress-watch or route event: a mode stalled, recovered, or flies a fallback route."""
+
+    t: float
+    kind: Literal["stall", "recovered", "fallback"]
+    mode: str
+    message: str
 
 
 class Event(BaseModel):
@@ -272,6 +286,7 @@ class Telemetry(FlightTelemetry):
     goal: Vec3
     fpv_frame: int = Field(description="id of the latest FPV frame, 0 when none was rendered")
     replay: ReplayState | None = Field(None, description="present when the console replays a record")
+    events: list[PlannerEvent] = Field([], description="the latest stalls, recoveries and route fallbacks")
 
 
 class Health(BaseModel):
@@ -372,6 +387,7 @@ MESSAGES: dict[str, type[BaseModel]] = {
         ErrorOut,
         ReplayState,
         ReplayControl,
+        PlannerEvent,
         VehicleStatusOut,
         SafetyOut,
         CameraOut,

@@ -41,6 +41,7 @@ class RolloutBatch:
     to_goal: torch.Tensor | None = None  # (3, ..., H) g = goal - p, when the caller has it
     dist_goal_h: torch.Tensor | None = None  # (..., H) horizontal distance to the goal
     m: MissionTensors | None = None
+    z_route: torch.Tensor | None = None  # (..., H) altitude of the mode's route (planning/routes.py), when routed
 
     def rows(self, rows: slice) -> RolloutRows:
         """Mode rows ``rows`` of the batch (first dimension after the components); fields are sliced when

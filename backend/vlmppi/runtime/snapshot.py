@@ -28,9 +28,10 @@ def mode_out(settings, index: int, enabled: bool) -> ModeInfo:
     )
 
 
-def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> list[Candidate]:
+def candidates_out(modes: list[int], states, feasible, enabled: list[bool], stalled=None) -> list[Candidate]:
     """Each mode's optimal trajectory for the page and the 3D view (every second waypoint is enough)."""
     out = []
+    stalled = [False] * len(modes) if stalled is None else stalled
     for row, k in enumerate(modes):
         pts = np.asarray(states[row])[::2, 0:3]
         out.append(
@@ -40,6 +41,7 @@ def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> l
                 colour=MODES[k].colour,
                 feasible=bool(feasible[row]),
                 enabled=bool(enabled[k]),
+                stalled=bool(stalled[row]),
                 points=np.round(pts, 3).tolist(),
             )
         )
@@ -58,6 +60,7 @@ def console_snapshot(
     candidates: list[Candidate],
     fpv_frame: int,
     replay: dict | None = None,
+    events: list[dict] | None = None,
 ) -> Telemetry:
     """``tel`` is MissionLoop.telemetry (or its record); the rest is what the console adds around it."""
     tel = FlightTelemetry.model_validate(tel)
@@ -77,6 +80,7 @@ def console_snapshot(
             last_decision=None if last_decision is None else Decision.model_validate(last_decision),
         ),
         replay=replay,
+        events=list(events or [])[-50:],
     ).model_copy(update={"t": round(float(tel.t), 3)})
 
 
