@@ -132,6 +132,25 @@ def test_left_hug_with_its_left_side_walled_off_arrives_and_says_why(quiet, tmp_
     assert e[p[:, 0] < 3.0].max() > 0.3 and e[p[:, 0] > 5.5].mean() > 0.2
 
 
+def test_a_hug_crossing_to_the_other_side_through_one_opening_keeps_off_its_edges(quiet, tmp_path):
+    """Generated room 9021: a partition whose one opening is on the right; left_hug's route passes it and
+    crosses back left. With the side terms in its cost-to-go (J_nav) the field pulled the drone back left
+    as soon as it was through, round the partition's end: seeds 0 and 1 touched it. The route carries
+    the side; the field leads along it."""
+    room_ = generate_room(9021)
+    path = tmp_path / "room.xml"
+    path.write_text(room_.xml)
+    scene = load_scene(str(path), quiet.world.scenes_dir, start=_csv(room_.start), goal=_csv(room_.goal))
+    for seed in (0, 1):
+        f = fly_mode(quiet, scene, KEYS.index("left_hug"), seed=seed, record=False)
+        assert f.summary["outcome"] == "goal", f.summary
+        assert "left side is blocked" in f.summary["route_fallback"]
+
+
+def _csv(v):
+    return ",".join(f"{x:.4f}" for x in v)
+
+
 def test_the_progress_watch_reports_a_stall_and_recovers(quiet, tmp_path):
     """A safe_center tuned to love clearance (w_clr at its maximum) hovers where the room is widest: the watch
     marks it stalled (telemetry, events, the selector's menu), it descends its cost-to-go, and arrives."""

@@ -15,9 +15,10 @@ with one seed and right with another. So each mode first gets a route through th
    *Tie rule*: all modes but the hugs pay ``tie_weight`` per metre (about 3 %) for being left of the
    axis, so of two routes within about that cost the one on the right is taken, every time; the hugs
    have their side.
-3. **Cost-to-go.** A second solve adds ``w_tube (dist_to_route - tube_m)_+^2``: from anywhere the field
-   leads back to the route and along it, so J_nav's distance to the goal (the field) and the guides'
-   route-relative errors agree. Its value is metres of route (cost 1 per metre on the route).
+3. **Cost-to-go.** A second solve adds ``w_tube (dist_to_route - tube_m)_+^2`` and leaves out the hugs'
+   side terms (the route carries the side): from anywhere the field leads back to the route and along
+   it, so J_nav's distance to the goal (the field) and the guides' route-relative errors agree. Its value
+   is metres of route (cost 1 per metre on the route).
 4. **Route frame.** For every horizontal grid node: the signed offset from the route (+ = left, the
    paper's e_lat), the route's altitude, its horizontal tangent (n_long) and slope, at the nearest route
    point. The planner reads these and the cost-to-go as trilinear tables on the ESDF's grid.
@@ -47,7 +48,7 @@ from ..world.esdf import Esdf
 from ..world.scene import Mission
 
 log = logging.getLogger(__name__)
-ROUTES_FORMAT = 1  # bump when the construction changes so stale caches are rebuilt
+ROUTES_FORMAT = 3  # bump when the construction changes so stale caches are rebuilt
 FRAME_CHANNELS = ("e_lat", "z_route", "hx", "hy", "slope")
 _SLOPE = 2.0  # the filled field rises this steeply into blocked cells (for the planner's lerps)
 
@@ -101,24 +102,33 @@ def side_of(key: str) -> float:
     return 1.0 if key == "left_hug" else -1.0 if key == "right_hug" else 0.0
 
 
-def preference_density(key: str, params, esdf: Esdf, mission: Mission, rc, radius: float) -> np.ndarray:
-    """c_k(x) >= 1 per metre on the grid: 1 where mode ``key`` likes to fly (module docstring)."""
+def surface_density(key: str, esdf: Esdf, rc, radius: float) -> np.ndarray:
+    """1 per metre plus the keep-off-surfaces term every mode pays (aggressive at half the distance)."""
+    gap = esdf.grid.astype(np.float64) - radius
+    near = rc.near_m * (0.5 if key == "aggressive" else 1.0)
+    return 1.0 + rc.w_near * np.clip((near - gap) / near, 0.0, 1.0) ** 2
+
+
+def preference_density(
+    key: str, params, esdf: Esdf, mission: Mission, rc, radius: float, side: bool = True
+) -> np.ndarray:
+    """c_k(x) >= 1 per metre on the grid: 1 where mode ``key`` likes to fly (module docstring). ``side``
+    False leaves out the hugs' side terms (the cost-to-go's field: step 3)."""
     gap = esdf.grid.astype(np.float64) - radius
     e, z_line, X, Y = _mission_frame(esdf, mission)
     z = _axes(esdf)[2]
-    near = rc.near_m * (0.5 if key == "aggressive" else 1.0)
-    c = 1.0 + rc.w_near * np.clip((near - gap) / near, 0.0, 1.0) ** 2
+    c = surface_density(key, esdf, rc, radius)
     Z = z[None, None, :]
     mode = BY_KEY.get(key)
     z_pref = None if mode is None else mode.route_altitude(params, esdf.ground_below(mission.start))
     if key != "high_fly":
         c += rc.w_alt * (Z - (z_line[..., None] if z_pref is None else z_pref)) ** 2
     s = side_of(key)
-    if s:
+    if s and side:
         c += (rc.w_offset * np.minimum((e - s * params.delta_ref_m) ** 2, 1.0) + rc.w_side * np.maximum(-s * e, 0.0))[
             ..., None
         ]
-    else:
+    elif not s:
         c += rc.tie_weight * np.clip(e, 0.0, 1.0)[..., None]
     if key == "safe_center":
         c += rc.w_clear * (1.0 - np.clip(gap, 0.0, params.d_max_m) / params.d_max_m)
@@ -324,7 +334,10 @@ def build_mode_route(
     why = _character(key, params, pts, mission, rc)
     if why:
         reasons.append(why)
-    # the cost-to-go: the same preference plus the tube around the route, so the field leads back to it
+    # the cost-to-go: the preference without the hugs' side terms, plus the tube around the route. The
+    # route already carries the side; a side term in the field pulls a drone that is off the route
+    # towards its side even where the route cannot be there (a hug whose route crosses to the other
+    # side through a single opening was pulled into the opening's edge)
     V = V0
     if rc.w_tube > 0:
         on_route = np.zeros(esdf.grid.shape, dtype=bool)
@@ -332,9 +345,8 @@ def build_mode_route(
         ij = np.clip(ij, 0, np.array(esdf.grid.shape) - 1)
         on_route[ij[:, 0], ij[:, 1], ij[:, 2]] = True
         tube = ndimage.distance_transform_edt(~on_route) * esdf.voxel
-        T2 = _cost_to_go(
-            esdf, mission.goal, gap >= margin, density + rc.w_tube * np.maximum(tube - rc.tube_m, 0.0) ** 2
-        )
+        nav = density if not side_of(key) else preference_density(key, params, esdf, mission, rc, radius, side=False)
+        T2 = _cost_to_go(esdf, mission.goal, gap >= margin, nav + rc.w_tube * np.maximum(tube - rc.tube_m, 0.0) ** 2)
         if T2 is not None:
             V = _fill(T2, esdf.voxel)
             start_v = float(_trilinear(V, esdf.origin, esdf.voxel, mission.start[None])[0])
