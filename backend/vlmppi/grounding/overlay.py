@@ -29,6 +29,18 @@ def visible_runs(uv: np.ndarray, valid: np.ndarray) -> list[np.ndarray]:
     return runs
 
 
+def drawn_polylines(
+    candidates: dict[int, np.ndarray], feasible: dict[int, bool], R_WB: np.ndarray, t_WB: np.ndarray, cam: PinholeCamera
+) -> dict[int, list[np.ndarray]]:
+    """The pixel polylines ``fpv_overlay`` draws for each candidate."""
+    out = {}
+    for k in sorted(candidates):
+        if feasible.get(k, False):
+            uv, valid = project_to_pixels(candidates[k], R_WB, t_WB, cam)
+            out[k] = visible_runs(uv, valid)
+    return out
+
+
 def fpv_overlay(
     image: np.ndarray,
     candidates: dict[int, np.ndarray],
