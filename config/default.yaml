@@ -51,6 +51,10 @@ planning:
   yaw_rate_max_rps: 1.5
   # gamma of eq. 11
   bias_gamma: 0.85
+  # steps of the local fit that smooths each nominal sequence after its update; 0 = off
+  smoothing_window: 9
+  # degree of that local polynomial fit
+  smoothing_order: 1
   # torch intra-op threads; 0 keeps torch's choice
   threads: 0
   nav:
@@ -170,6 +174,8 @@ camera:
   shadows: false
   # overlay polyline width
   line_width_px: 4
+  # hide candidates behind nearer surfaces on the selector's image (one depth render per query; the console's live stream draws them unhidden)
+  occlusion: true
 grounding:
   selector: offline
   # a selector answer later than this is a failure

@@ -169,6 +169,13 @@ class PlanningConfig(BaseModel):
     a_max_mps2: float = Field(3.0, gt=0)
     yaw_rate_max_rps: float = Field(1.5, gt=0)
     bias_gamma: float = Field(0.85, gt=0, lt=1, description="gamma of eq. 11")
+    smoothing_window: int = Field(
+        9,
+        ge=0,
+        le=64,
+        description="steps of the local fit that smooths each nominal sequence after its update; 0 = off",
+    )
+    smoothing_order: int = Field(1, ge=0, le=4, description="degree of that local polynomial fit")
     threads: int = Field(0, ge=0, description="torch intra-op threads; 0 keeps torch's choice")
     nav: NavConfig = NavConfig()
     collision: CollisionConfig = CollisionConfig()
@@ -210,6 +217,11 @@ class CameraConfig(BaseModel):
     near_m: float = Field(0.05, gt=0, description="delta_near: waypoints closer than this (z_c) are not drawn")
     shadows: bool = Field(False, description="render shadows (about 4x slower)")
     line_width_px: int = Field(4, ge=1, le=20, description="overlay polyline width")
+    occlusion: bool = Field(
+        True,
+        description="hide candidates behind nearer surfaces on the selector's image (one depth render per query; "
+        "the console's live stream draws them unhidden)",
+    )
 
 
 class OfflineSelectorConfig(BaseModel):

@@ -23,6 +23,7 @@ from . import costs
 from .dynamics import rollout, sum_components
 from .guides import EnsembleGuide
 from .memory import tune_allocator
+from .smoothing import control_smoother
 
 tune_allocator()
 
@@ -93,6 +94,8 @@ class MppiEnsemble:
         self.u_lo = -self.u_hi
         self.t = torch.arange(1, self.H + 1, dtype=f32, device=dev) * self.dt
         self.U = torch.zeros(4, self.K, self.H, dtype=f32, device=dev)  # learned on top of the bias
+        smoother = control_smoother(self.H, cfg.smoothing_window, cfg.smoothing_order)
+        self._smooth_T = torch.tensor(smoother.T, dtype=f32, device=dev)
         self.yaw_goal = float(math.atan2(mission.n_long[1], mission.n_long[0]))
         self._last_time: float | None = None
         self._shift_s: float | None = None
@@ -225,6 +228,8 @@ class MppiEnsemble:
         w = torch.softmax(S * (-1.0 / self.cfg.temperature), dim=1)  # eq. 4
         # eq. 3 on the effective perturbations (after clamping): sum_n w_n (u_n - mean) = (sum_n w_n u_n) - mean
         self.U = torch.add(self.U, torch.matmul(w[:, None], u)[:, :, 0] - mean[:, :, 0], alpha=self.cfg.step_size)
+        # planning/smoothing.py: the update's own noise out of the sequence flown (U + bias), the bias kept
+        self.U = torch.sub(torch.matmul(self.U + self.bias, self._smooth_T), self.bias)
         states, min_gap, feasible = self._optimal(np.asarray(state, dtype=np.float64))
         out = PlanResult(
             modes=list(self.modes),

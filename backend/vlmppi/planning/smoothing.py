@@ -1,0 +1,34 @@
+"""Smoothing of each mode's nominal control sequence after its MPPI update.
+
+Why: the update (eq. 3) is a Boltzmann-weighted mean of white-noise perturbations; with N = 128 its
+effective sample size is small, so every iteration adds noise of its own to the nominal sequence. Where
+the costs barely tell samples apart (the late horizon, whose controls move only the last few states,
+and the hover once a plan has reached the goal) nothing pulls that noise back out: it random-walks,
+and the optimal trajectories wobble and curl at their ends (a loop of a few centimetres at 3 m is a
+knot of pixels on the FPV image). A cost term cannot fix this (measured: a jerk penalty, a late-horizon
+control penalty and a terminal velocity-to-go change the curl by < 15 % and a strong one breaks goal
+reaching, because any cost the samples differ in also lowers the effective sample size). A local
+polynomial fit over a few steps removes the noise and keeps the slow part the costs asked for; Nav2's
+MPPI controller smooths its control sequence the same way (Savitzky-Golay) after each update.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def control_smoother(horizon: int, window: int, order: int) -> np.ndarray:
+    """(H, H) matrix S: row t evaluates at t the least-squares polynomial of degree ``order`` fitted to
+    the sequence over the ``window`` steps centred on t (shrunk at both ends, so the first and last
+    steps are fitted on one side only and no step is padded with invented values). U_smooth = U S^T.
+    window <= 1 gives the identity."""
+    S = np.zeros((horizon, horizon))
+    if window <= 1:
+        return np.eye(horizon)
+    half = window // 2
+    for t in range(horizon):
+        lo, hi = max(0, t - half), min(horizon, t + half + 1)
+        x = np.arange(lo, hi) - t
+        A = np.vander(x, min(order, hi - lo - 1) + 1, increasing=True)
+        S[t, lo:hi] = np.linalg.pinv(A)[0]  # the fitted polynomial's value at x = 0
+    return S
