@@ -85,7 +85,7 @@ def measure(scene_name: str, trials: int, out: Path | None) -> dict:
                 c = f["candidates"]
                 pts = {k: c.states[k, :, 0:3] for k in range(len(c.states))}
                 feas = {k: bool(c.feasible[k]) for k in pts}
-                drawn = drawn_polylines(pts, feas, f["R"], f["p"], cam)
+                drawn = drawn_polylines(pts, feas, f["R"], f["p"], cam, f.get("depth"))
                 records += legibility.frame_legibility(drawn, pts)
                 if out is not None and i == 0 and f["frame"].overlay is not None:
                     save_png(f["frame"].overlay, out / f"{scene_name}_{key}_t{f['t']:05.2f}.png")

@@ -58,6 +58,12 @@ class PinholeCamera:
         return math.degrees(2.0 * math.atan(0.5 * self.height / self.fy))
 
 
+def to_camera(points_w: np.ndarray, R_WB: np.ndarray, t_WB: np.ndarray, cam: PinholeCamera) -> np.ndarray:
+    """World points (M, 3) in the camera's optical frame: eq. 12 then eq. 13."""
+    p_b = (np.asarray(points_w, dtype=float) - t_WB) @ R_WB  # row-wise R_WB^T (p - t)
+    return (p_b - cam.t_BC) @ cam.R_CB.T
+
+
 def project_to_pixels(
     points_w: np.ndarray, R_WB: np.ndarray, t_WB: np.ndarray, cam: PinholeCamera
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -68,8 +74,7 @@ def project_to_pixels(
     u = fx x_c / z_c + cx, v = fy y_c / z_c + cy   (eq. 14)
     valid: z_c > delta_near and (u, v) inside the image.
     """
-    p_b = (np.asarray(points_w, dtype=float) - t_WB) @ R_WB  # row-wise R_WB^T (p - t)
-    p_c = (p_b - cam.t_BC) @ cam.R_CB.T
+    p_c = to_camera(points_w, R_WB, t_WB, cam)
     z = p_c[:, 2]
     in_front = z > cam.near_m
     zs = np.where(in_front, z, 1.0)

@@ -4,8 +4,8 @@ Two per candidate, over what the selector is shown:
 - ``self_intersecting``: its drawn polyline (pixels, all visible pieces together) crosses itself; a loop
   or a squiggle in the image, which a reader cannot follow.
 - ``turning_deg``, ``length_m``: the absolute turning of the 3D trajectory summed over its steps and its
-  length; their ratio over many candidates is the mean turning per metre. Steps shorter than
-  ``min_step_m`` have no direction and are skipped (a hovering candidate does not count as turning).
+  length; their ratio over many candidates is the mean turning per metre, the turning taken between
+  5 cm chords along the trajectory (a hovering plan's millimetre jitter is not a turn).
 """
 
 from __future__ import annotations
@@ -46,11 +46,25 @@ def self_intersects(polylines: list[np.ndarray]) -> bool:
     return bool(segments_cross(s[i, 0], s[i, 1], s[j, 0], s[j, 1]).any())
 
 
-def turning(points_w: np.ndarray, min_step_m: float = 0.005) -> tuple[float, float]:
-    """(total absolute turning in degrees, length in metres) of a 3D polyline (M, 3)."""
-    seg = np.diff(np.asarray(points_w, dtype=float), axis=0)
+def resample_by_arc_length(points: np.ndarray, spacing: float) -> np.ndarray:
+    """Points every ``spacing`` along a polyline (M, D), its first and last point included."""
+    points = np.asarray(points, dtype=float)
+    seg = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    if s[-1] < spacing:
+        return points[[0, -1]]
+    q = np.append(np.arange(0.0, s[-1], spacing), s[-1])
+    return np.stack([np.interp(q, s, points[:, i]) for i in range(points.shape[1])], axis=1)
+
+
+def turning(points_w: np.ndarray, spacing_m: float = 0.05) -> tuple[float, float]:
+    """(total absolute turning in degrees, length in metres) of a 3D polyline (M, 3), the turning taken
+    between chords of ``spacing_m`` along it (millimetre jitter of a hovering plan is not a turn)."""
+    q = resample_by_arc_length(points_w, spacing_m)
+    seg = np.diff(q, axis=0)
     length = np.linalg.norm(seg, axis=1)
-    d = seg[length >= min_step_m] / length[length >= min_step_m, None]
+    ok = length > 1e-9
+    d = seg[ok] / length[ok, None]
     if len(d) < 2:
         return 0.0, float(length.sum())
     cos = np.clip((d[1:] * d[:-1]).sum(1), -1.0, 1.0)

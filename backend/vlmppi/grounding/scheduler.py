@@ -55,6 +55,7 @@ class Decision:
     t_applied: float | None = None
     predicted_state: list[float] = field(default_factory=list)
     available: list[int] = field(default_factory=list)
+    prompt: str = ""  # exactly what the selector was asked (grounding/prompt.py)
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -147,18 +148,22 @@ class GroundingScheduler:
         t_WB: np.ndarray,
         predicted_state: np.ndarray,
         current_mode: int,
+        depth: np.ndarray | None = None,
     ) -> Decision:
-        """Ask the selector about ``candidates`` (planned from ``predicted_state``) in the background."""
+        """Ask the selector about ``candidates`` (planned from ``predicted_state``) in the background.
+        ``depth`` (the FPV depth image, metres) hides candidates behind nearer surfaces on the overlay."""
         with self._lock:
             instruction = self.instruction
             self._instruction_changed = False
         available = candidates.available
-        prompt = selection_prompt(instruction, available)
+        prompt = selection_prompt(instruction, available, self.instruction_history(instruction), current_mode)
         overlay = jpeg = None
         if image is not None:
             cand = {k: candidates.states[k, :, 0:3] for k in range(len(candidates.states))}
             feas = {k: bool(candidates.feasible[k]) for k in cand}
-            overlay = fpv_overlay(image, cand, feas, R_WB, t_WB, self.camera, self.line_width)
+            overlay = fpv_overlay(
+                image, cand, feas, R_WB, t_WB, self.camera, self.line_width, highlight=current_mode, depth=depth
+            )
             if self.selector.reads_image:
                 jpeg = encode_jpeg(overlay)
         self.last_frame = QueryFrame(t=t, overlay=overlay, jpeg=jpeg, prompt=prompt, candidates=candidates)
@@ -168,12 +173,23 @@ class GroundingScheduler:
             selector=self.selector.name,
             predicted_state=[round(float(x), 4) for x in predicted_state],
             available=available,
+            prompt=prompt,
         )
         self.decisions.append(d)
         fut = self._pool.submit(self.selector.select, jpeg, instruction, candidates, prompt)
         self._pending = (d, fut, time.monotonic())
         self._last_query_t = t
         return d
+
+    def instruction_history(self, current: str | None = None) -> list[tuple[float, str]]:
+        """Earlier instructions [(t first asked, text)], oldest first, without a trailing ``current``."""
+        out: list[tuple[float, str]] = []
+        for d in self.decisions:
+            if not out or out[-1][1] != d.instruction:
+                out.append((d.t_query, d.instruction))
+        if out and out[-1][1] == current:
+            out.pop()
+        return out
 
     def poll(self, t: float) -> Decision | None:
         """The decision whose time has come (applied now), or None. Under sim time, blocks for an answer

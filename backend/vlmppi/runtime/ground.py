@@ -49,6 +49,7 @@ def ground(
         )
         cam = PinholeCamera.from_config(settings.camera)
         image = vehicle.render_fpv()
+        depth = vehicle.render_fpv_depth() if settings.camera.occlusion else None
         overlay = fpv_overlay(
             image,
             {k: plan.states[k, :, :3] for k in range(len(MODES))},
@@ -57,6 +58,7 @@ def ground(
             st.p,
             cam,
             settings.camera.line_width_px,
+            depth=depth,
         )
         if overlay_path:
             save_png(overlay, overlay_path)

@@ -178,10 +178,12 @@ class MissionLoop:
             n_lat=m.n_lat,
             n_long=m.n_long,
         )
-        image = None
+        image = depth = None
         if (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):
             image = self.vehicle.render_fpv()
-        d = g.query(st.t, candidates, image, st.R, st.p, x_pred, self.mode)
+            if self.settings.camera.occlusion and hasattr(self.vehicle, "render_fpv_depth"):
+                depth = self.vehicle.render_fpv_depth()
+        d = g.query(st.t, candidates, image, st.R, st.p, x_pred, self.mode, depth=depth)
         self.recorder.query(d, g.last_frame)
 
     # --- the loop -----------------------------------------------------------------------------------

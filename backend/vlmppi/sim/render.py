@@ -42,5 +42,14 @@ class FpvRenderer:
         self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(self.shadows)
         return self.renderer.render().copy()
 
+    def render_depth(self, data: mujoco.MjData) -> np.ndarray:
+        """Depth (H, W) in metres along the optical axis (MuJoCo linearises the depth buffer)."""
+        self.renderer.update_scene(data, camera=self.camera)
+        self.renderer.enable_depth_rendering()
+        try:
+            return self.renderer.render().copy()
+        finally:
+            self.renderer.disable_depth_rendering()
+
     def close(self) -> None:
         self.renderer.close()

@@ -78,12 +78,20 @@ class MujocoVehicle:
 
     def render_fpv(self) -> np.ndarray:
         """The FPV camera image (H, W, 3) uint8 at the current state; the renderer is made on first use."""
+        return self._fpv_renderer().render(self.data)
+
+    def render_fpv_depth(self) -> np.ndarray:
+        """The FPV camera's depth (H, W) float32, metres along its optical axis: what the overlay hides
+        candidates behind."""
+        return self._fpv_renderer().render_depth(self.data)
+
+    def _fpv_renderer(self):
         if self._renderer is None:
             from .render import FpvRenderer
 
             c = self.settings.camera
             self._renderer = FpvRenderer(self.model, DRONE_PREFIX + "fpv", c.width, c.height, c.shadows)
-        return self._renderer.render(self.data)
+        return self._renderer
 
     def close(self) -> None:
         if self._renderer is not None:
