@@ -1,9 +1,10 @@
-"""Accuracy of the offline selector on the project's paraphrase set (benchmarks/paraphrases.yaml).
+"""Accuracy of the offline selector on the instruction set (benchmarks/instructions/).
 
-    .venv/bin/python benchmarks/offline_selector_accuracy.py [--json]
+    .venv/bin/python benchmarks/offline_selector_accuracy.py [--part learn|heldout|both] [--json]
 
-Reads each instruction as the selector does (embedding + cue words) and reports, per mode and overall,
-how often it names the intended mode. Misses are listed.
+Reads each instruction as the selector does (words only, no geometry) and reports, per mode, per style and
+overall, how often it names the intended mode ("none" for the lines that fit no mode). Misses are listed.
+The held-out part is evaluation only: tune on the learn part.
 """
 
 from __future__ import annotations
@@ -13,49 +14,32 @@ import json
 import sys
 from pathlib import Path
 
-import yaml
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "backend"))
 
 from vlmppi.config import Settings  # noqa: E402
-from vlmppi.grounding.selectors.base import SelectorError  # noqa: E402
+from vlmppi.eval.instructions import PARTS, load_instructions, score  # noqa: E402
 from vlmppi.grounding.selectors.offline import OfflineSelector  # noqa: E402
-from vlmppi.modes import MODES  # noqa: E402
-
-
-def accuracy(selector: OfflineSelector, phrases: dict[str, list[str]]) -> dict:
-    per_mode, misses = {}, []
-    for key, texts in phrases.items():
-        hits = 0
-        for text in texts:
-            try:
-                got = MODES[selector.intended_mode(text)[0]].key
-            except SelectorError:
-                got = "no match"
-            hits += got == key
-            if got != key:
-                misses.append({"instruction": text, "expected": key, "got": got})
-        per_mode[key] = {"n": len(texts), "correct": hits, "accuracy": round(hits / len(texts), 3)}
-    n = sum(v["n"] for v in per_mode.values())
-    c = sum(v["correct"] for v in per_mode.values())
-    return {"overall": round(c / n, 4), "n": n, "correct": c, "per_mode": per_mode, "misses": misses}
 
 
 def main() -> int:
     ap = argparse.ArgumentParser()
+    ap.add_argument("--part", choices=[*PARTS, "both"], default="both")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
-    phrases = yaml.safe_load((ROOT / "benchmarks" / "paraphrases.yaml").read_text())
-    res = accuracy(OfflineSelector(Settings().grounding.offline), phrases)
+    selector = OfflineSelector(Settings().grounding.offline)
+    parts = PARTS if args.part == "both" else (args.part,)
+    res = {p: score(selector, load_instructions(p)) for p in parts}
     if args.json:
         print(json.dumps(res))
-    else:
-        for k, v in res["per_mode"].items():
-            print(f"{k:12s} {v['correct']:2d}/{v['n']:2d}  {100 * v['accuracy']:.0f} %")
-        print(f"overall      {res['correct']}/{res['n']}  {100 * res['overall']:.1f} %")
-        for m in res["misses"]:
-            print(f"  miss: {m['instruction']!r} -> {m['got']} (meant {m['expected']})")
+        return 0
+    for p, r in res.items():
+        print(f"{p}: {r['correct']}/{r['n']} = {100 * r['accuracy']:.1f} %")
+        for k, v in r["per_mode"].items():
+            print(f"  {k:12s} {v['correct']:3d}/{v['n']:3d}  {100 * v['accuracy']:.0f} %")
+        print("  by style: " + ", ".join(f"{s} {v['correct']}/{v['n']}" for s, v in r["per_style"].items()))
+        for m in r["misses"]:
+            print(f"  miss [{m['style']}]: {m['instruction']!r} -> {m['got']} (meant {m['expected']})")
     return 0
 
 

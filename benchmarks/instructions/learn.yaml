@@ -2,6 +2,8 @@
 # (the held-out part, heldout.yaml, never). Same layout and styles as heldout.yaml; the "paraphrase"
 # lines are the project's earlier paraphrase set (benchmarks/paraphrases.yaml), which the earlier
 # selector was tuned on, so they belong here.
+# "tie" lines ask for two modes; their label is what the documented tie rule gives (route words before
+# manner words, then the word said first).
 shortest:
   terse:
   - go direct
@@ -50,6 +52,9 @@ shortest:
   - beeline to the target
   - follow the most efficient path
   - take the direct line to the goal
+  tie:
+  - straight there, and fast
+  - direct route, no need to rush
 safe_center:
   terse:
   - stay centred
@@ -98,6 +103,9 @@ safe_center:
   - fly cautiously with lots of clearance
   - keep to the center of the open space
   - be gentle and stay away from stuff
+  tie:
+  - safely and quickly
+  - keep well clear of the table, no hurry
 left_hug:
   terse:
   - hug the left
@@ -146,6 +154,9 @@ left_hug:
   - veer left and stay there
   - left side please
   - go by the left
+  tie:
+  - fast along the left wall
+  - carefully, on the left side
 right_hug:
   terse:
   - hug the right
@@ -194,6 +205,9 @@ right_hug:
   - veer right and stay there
   - right side please
   - go by the right
+  tie:
+  - hurry, but keep right
+  - stay on the right and be careful
 high_fly:
   terse:
   - go high
@@ -242,6 +256,9 @@ high_fly:
   - increase your height and keep it
   - soar over the table
   - overfly the obstacles
+  tie:
+  - go over everything quickly
+  - climb high, safely
 aggressive:
   terse:
   - hurry
@@ -290,6 +307,9 @@ aggressive:
   - as fast as you can, margins can be tight
   - zoom to the goal
   - rapid flight to the target, don't dawdle
+  tie:
+  - fast, straight to the goal
+  - quickly and carefully
 none:
   off_topic:
   - what time is it

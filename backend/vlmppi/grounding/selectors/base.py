@@ -31,6 +31,7 @@ class Candidates:
     mission_start: np.ndarray
     n_lat: np.ndarray  # left unit vector of the mission axis
     n_long: np.ndarray
+    objects: tuple = ()  # the scene's named things (geometry.SceneObject): "over the table" needs them
 
     @property
     def available(self) -> list[int]:

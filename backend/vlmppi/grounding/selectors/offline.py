@@ -1,167 +1,228 @@
 """The offline selector: no key, no network, no image.
 
-It reads the instruction two ways — a sentence embedding compared with a few phrasings of each mode's
-intent, and explicit cue words (embeddings confuse "left" with "right": they share most words) — and
-then checks the candidates' geometry: among what is feasible now it picks the candidate that actually
-goes left, right, high, fast, clear or short as the words ask. It says in its reason that it read no image.
+It reads the instruction (``reading.py``: cues per aspect with negation, typos corrected, modes named
+outright, objects the route is placed against), compares it with each mode's reference phrasings by
+sentence embedding, and then checks the candidates' geometry: among what is feasible now it takes the
+candidate that actually does what the words ask. Every per-mode fact it uses comes from the mode
+catalog (``Mode.selector_phrases``, ``Mode.selector_hints``, name, colour, index); the rest is generic.
+
+The decision, in order (README "Offline selector"):
+1. a mode named outright (its name, its colour with "line/path/one", "mode 3") is taken; a negated
+   naming ("not the red one") rules that mode out;
+2. otherwise the modes the cues support (evidence . hints > 0) compete, with the embedding as a small
+   tie-breaker; when two fit about equally (within ``TIE_MARGIN``) the rule is: a route word (side,
+   height, wall) outranks a manner word (speed, clearance, directness), then the word said first,
+   then the lower index; for two hugs asked for "the wall" with no side, the one whose candidate keeps
+   closer to its wall. The reason names both;
+3. an instruction that only rules modes out ("don't climb") leaves the default, Shortest, unless that
+   is ruled out too (then the best embedding match among the rest);
+4. with no cue at all the embedding decides, unless the text is a command that is not about the route
+   (land, hover, turn around), its best match is weak (< ``min_similarity``) or it is nearer to the
+   phrasings of requests that are not routes: then "none", no guess.
 """
 
 from __future__ import annotations
 
-import re
 import time
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ...config import OfflineSelectorConfig
 from ...modes import MODES
+from . import geometry
 from .base import Candidates, Choice, SelectorError
+from .lexicon import ROUTE_ASPECTS
+from .reading import Reading, read
 
-# a few ways to say each mode's intent; the evaluation paraphrases (benchmarks/paraphrases.yaml) are others
-INTENTS: dict[str, list[str]] = {
-    "shortest": [
-        "fly to the goal efficiently",
-        "take the shortest path",
-        "go straight to the goal",
-        "the most direct route",
-        "just get there normally",
-    ],
-    "safe_center": [
-        "fly safely and keep away from obstacles",
-        "stay in the middle of the free space",
-        "keep a safe distance from everything",
-        "be careful, maximum clearance",
-    ],
-    "left_hug": ["fly along the left wall", "keep to the left side", "stay on the left"],
-    "right_hug": ["fly along the right wall", "keep to the right side", "stay on the right"],
-    "high_fly": [
-        "fly higher to avoid obstacles",
-        "go over the obstacles",
-        "climb and fly high",
-        "gain altitude, fly near the ceiling",
-    ],
-    "aggressive": ["go as fast as you can", "fly fast, hurry", "maximum speed, be quick", "race to the goal"],
-}
-
-# cue words: (pattern, mode, weight); direction words decide the hug modes
-CUES: list[tuple[str, str, float]] = [
-    (r"\bleft\b|\bport\b", "left_hug", 0.6),
-    (r"\bright\b(?!\s+(?:now|away|there|here|to the goal))|\bstarboard\b", "right_hug", 0.6),
-    (
-        r"\bhigh(?:er|est)?\b|\babove\b|\bover\b|\bclimb|\baltitude\b|\bceiling\b|\bup\b|\bsoar|\belevat|\bovert",
-        "high_fly",
-        0.45,
-    ),
-    (
-        r"\bfast(?:er|est)?\b|\bquick|\bhurry|\brush|\bspeed|\basap\b|\bfull throttle\b|\bzoom|\brace\b|\brapid",
-        "aggressive",
-        0.45,
-    ),
-    (
-        r"\bsafe(?:ly|st|r)?\b|\bcareful|\bclear(?:ance)?\b|\baway from\b|\bdistance\b|\bmiddle\b|\bcent(?:er|re)\b"
-        r"|\bcautious|\bgentl|\bavoid (?:hitting|touching|bumping)",
-        "safe_center",
-        0.45,
-    ),
-    (r"\befficien|\bdirect|\bshort(?:est)?\b|\bstraight\b|\bquickest route\b|\bnormal", "shortest", 0.35),
-]
-NEGATION = re.compile(r"\b(?:not|don'?t|do not|never|avoid|no)\b(?:\s+\w+){0,3}\s*$")
+CUE_MIN = 0.3  # hint . evidence above this: the words ask for that mode
+EXCLUDE = 0.3  # below minus this: the words rule it out
+W_SEM = 0.5  # weight of the embedding similarity next to the cues
+TIE_MARGIN = 0.25
+NONE_MARGIN = 0.02
+# requests that are not a route: an instruction nearer to these than to every mode's phrasings fits none
+NONE_PHRASES = (
+    "land the drone now",
+    "hover and hold your position here",
+    "stop and wait",
+    "go back to the starting point",
+    "turn in place to face another direction",
+    "take a photo or record a video",
+    "check the battery level",
+    "what time is it",
+    "tell me something",
+    "hello, how are you",
+    "play some music",
+    "open the door",
+    "where is my phone",
+    "random words with no meaning",
+)
 
 
-def cue_scores(text: str) -> np.ndarray:
-    """Cue-word evidence per mode; a cue right after a negation counts against its mode."""
-    t = text.lower()
-    out = np.zeros(len(MODES))
-    idx = {m.key: m.index for m in MODES}
-    for pattern, key, w in CUES:
-        for m in re.finditer(pattern, t):
-            negated = bool(NEGATION.search(t[: m.start()]))
-            out[idx[key]] += -w if negated else w
-    return np.clip(out, -1.0, 1.0)
+@dataclass
+class Intent:
+    """What the words ask: a mode index or None (fits none), how that was read, and the modes that tied."""
 
-
-def geometry_features(c: Candidates) -> dict[str, np.ndarray]:
-    """Per candidate, the quantity each mode's words are about (larger = more so)."""
-    p = c.states[:, :, 0:3]
-    v = c.states[:, :, 3:6]
-    lat = (p - c.mission_start) @ c.n_lat
-    travelled = np.linalg.norm(np.diff(p, axis=1), axis=2).sum(1)
-    progress = (p[:, -1] - p[:, 0]) @ c.n_long
-    return {
-        "left_hug": lat.mean(1),
-        "right_hug": -lat.mean(1),
-        "high_fly": p[:, :, 2].mean(1),
-        "aggressive": np.linalg.norm(v, axis=2).mean(1),
-        "safe_center": c.min_gap,
-        "shortest": progress / np.maximum(travelled, 1e-3),  # how straight it heads along the axis
-    }
+    index: int | None
+    why: str
+    reading: Reading
+    tie: list[int] = field(default_factory=list)
+    score: float = 0.0
 
 
 class OfflineSelector:
     name = "offline"
     reads_image = False
 
-    def __init__(self, cfg: OfflineSelectorConfig, encoder=None):
+    def __init__(self, cfg: OfflineSelectorConfig, encoder=None, modes=MODES):
         from ..embedding import default_encoder
 
         self.cfg = cfg
+        self.modes = tuple(modes)
         self.encoder = encoder or default_encoder()
-        self._keys = [m.key for m in MODES]
-        phrases = [(k, s) for k in self._keys for s in INTENTS[k]]
-        self._owner = np.array([self._keys.index(k) for k, _ in phrases])
-        self._protos = self.encoder.encode([s for _, s in phrases]).numpy()
+        self.hints = [dict(m.selector_hints) for m in self.modes]
+        phrases = [(m.index, p) for m in self.modes for p in m.selector_phrases]
+        self._owner = np.array([i for i, _ in phrases])
+        self._protos = self.encoder.encode([p for _, p in phrases]).numpy()
+        self._none = self.encoder.encode(list(NONE_PHRASES)).numpy()
 
-    def intent_scores(self, instruction: str) -> tuple[np.ndarray, np.ndarray]:
-        """(semantic similarity per mode, cue evidence per mode)."""
-        e = self.encoder.encode([instruction]).numpy()[0]
+    # --- the words -----------------------------------------------------------------------------------
+
+    def understand(self, instruction: str, objects=()) -> Intent:
+        r = read(instruction, self.modes, geometry.object_words(objects))
+        e = self.encoder.encode([r.clean]).numpy()[0]
         sims = self._protos @ e
-        sem = np.array([sims[self._owner == i].max() for i in range(len(MODES))])
-        return sem, cue_scores(instruction)
+        sem = np.array(
+            [sims[self._owner == m.index].max() if (self._owner == m.index).any() else -1.0 for m in self.modes]
+        )
+        none_sim = float((self._none @ e).max())
+        ev = r.evidence()
+        cue = np.array([sum(ev[a] * w for a, w in h.items()) for h in self.hints])
+        fixed = "".join(f" (read {a!r} as {b!r})" for a, b in r.corrections)
+
+        named = {i: v for i, v in r.named.items() if v > 0}
+        if named:
+            top = max(named.values())
+            tied = sorted((i for i, v in named.items() if v == top), key=lambda i: r.named_at[i])
+            i = tied[0]
+            return Intent(i, f"{self.modes[i].key} named outright{fixed}", r, tied if len(tied) > 1 else [], 3.0)
+
+        excluded = {i for i, v in r.named.items() if v < 0} | {i for i in range(len(self.modes)) if cue[i] < -EXCLUDE}
+        score = cue + W_SEM * sem
+        asked = [i for i in range(len(self.modes)) if cue[i] > CUE_MIN and i not in excluded]
+        if asked:
+            best = max(asked, key=lambda i: score[i])
+            tied = [i for i in asked if score[i] >= score[best] - TIE_MARGIN]
+            if len(tied) > 1:
+                best = self._tie_rule(tied, ev, r)
+                names = " and ".join(self.modes[i].key for i in tied)
+                why = f"{names} fit; {self.modes[best].key} by the rule (route before manner, then first said)"
+            else:
+                why = f"the words ask for {self._aspects_of(best, ev)}"
+            return Intent(best, why + fixed, r, tied if len(tied) > 1 else [], float(score[best]))
+
+        if excluded:
+            rest = [i for i in range(len(self.modes)) if i not in excluded]
+            if not rest:
+                return Intent(None, "it rules every mode out", r)
+            if r.not_route or none_sim >= sem.max() - NONE_MARGIN:
+                return Intent(None, "not about the route", r)
+            best = 0 if 0 in rest else max(rest, key=lambda i: sem[i])
+            out = ", ".join(self.modes[i].key for i in sorted(excluded))
+            return Intent(best, f"it only rules out {out}; the default of the rest{fixed}", r, [], float(sem[best]))
+
+        best = int(np.argmax(sem))
+        if r.not_route:
+            return Intent(None, "a command that is not about the route", r)
+        if sem[best] < self.cfg.min_similarity or none_sim >= sem[best] - NONE_MARGIN:
+            return Intent(None, f"no route words (best: {self.modes[best].key}, similarity {sem[best]:.2f})", r)
+        return Intent(
+            best, f"it reads like {self.modes[best].key} (similarity {sem[best]:.2f}){fixed}", r, [], float(sem[best])
+        )
+
+    def _aspects_of(self, i: int, ev: dict) -> str:
+        parts = [a for a, w in self.hints[i].items() if ev[a] * w > 0]
+        return f"{'/'.join(parts) or 'it'}: {self.modes[i].key}"
+
+    def _primary(self, i: int, ev: dict | None = None) -> tuple[str, float]:
+        """The aspect mode i serves most for these words (or at all), with the sign of its hint."""
+        h = self.hints[i]
+        if not h:
+            return "directness", 1.0
+        if ev:
+            supported = {a: w for a, w in h.items() if ev.get(a, 0.0) * w > 0}
+            if supported:
+                a = max(supported, key=lambda a: abs(ev[a] * supported[a]))
+                return a, float(np.sign(h[a]))
+        a = max(h, key=lambda a: abs(h[a]))
+        return a, float(np.sign(h[a]))
+
+    def _tie_rule(self, tied: list[int], ev: dict, r: Reading) -> int:
+        route = [i for i in tied if self._primary(i, ev)[0] in ROUTE_ASPECTS]
+        pool = route or tied
+        return min(pool, key=lambda i: (r.first_said(self._primary(i, ev)[0]), i))
 
     def intended_mode(self, instruction: str) -> tuple[int, float]:
-        sem, cues = self.intent_scores(instruction)
-        score = sem + cues
-        i = int(np.argmax(score))
-        if sem[i] < self.cfg.min_similarity and cues[i] <= 0:
-            raise SelectorError(
-                "no_match", f'"{instruction[:80]}" fits no mode (best: {MODES[i].key}, similarity {sem[i]:.2f})'
-            )
-        return i, float(score[i])
+        """The mode the words ask for (no geometry), or SelectorError("no_match")."""
+        intent = self.understand(instruction)
+        if intent.index is None:
+            raise SelectorError("no_match", f'"{instruction[:80]}" fits no mode: {intent.why}')
+        return intent.index, intent.score
+
+    # --- the geometry --------------------------------------------------------------------------------
 
     def select(self, image_jpeg: bytes | None, instruction: str, candidates: Candidates, prompt: str) -> Choice:
         t0 = time.monotonic()
-        want, score = self.intended_mode(instruction)
-        key = MODES[want].key
+        intent = self.understand(instruction, candidates.objects)
+        if intent.index is None:
+            raise SelectorError("no_match", f'"{instruction[:80]}" fits no mode: {intent.why}')
         available = candidates.available
         if not available:
             raise SelectorError("infeasible", "no candidate is feasible now")
-        feat = geometry_features(candidates)[key]
-        best = max(available, key=lambda k: feat[k])
-        if want in available and _adequate(key, feat, want, best):
-            idx, why = want, f"the {MODES[want].colour_name} {key} path matches the instruction"
-        else:
-            idx = best
-            status = "is not feasible now" if want not in available else "does not do it best now"
-            why = (
-                f"asked for {key}, which {status}; the {MODES[idx].colour_name} {MODES[idx].key} path is the "
-                f"feasible one that does it most"
-            )
+        idx, why = self._choose(intent, candidates, available)
         return Choice(
             index=idx,
             reason=f"{why} (offline selector: text and geometry, no image read)",
             latency_s=time.monotonic() - t0,
-            extra={"intended": key, "score": round(score, 3)},
+            extra={
+                "intended": self.modes[intent.index].key,
+                "read_as": intent.why,
+                "tie": [self.modes[i].key for i in intent.tie],
+            },
         )
 
-
-def _adequate(key: str, feat: np.ndarray, want: int, best: int) -> bool:
-    """The intended mode's own candidate is good enough when it is close to the best at what was asked."""
-    tolerance = {
-        "left_hug": 0.15,
-        "right_hug": 0.15,
-        "high_fly": 0.2,
-        "aggressive": 0.2,
-        "safe_center": 0.1,
-        "shortest": 0.15,
-    }[key]
-    return feat[want] >= feat[best] - tolerance
+    def _choose(self, intent: Intent, c: Candidates, available: list[int]) -> tuple[int, str]:
+        want, m = intent.index, self.modes
+        ev = intent.reading.evidence()
+        feats = geometry.aspect_features(c)
+        if len(intent.tie) > 1 and len({self._primary(i, ev)[0] for i in intent.tie}) == 1:
+            a, _ = self._primary(intent.tie[0], ev)  # equal words: the candidate that does it more
+            pool = [i for i in intent.tie if i in available] or [want]
+            want = max(pool, key=lambda i: feats[a][i] * self._primary(i, ev)[1])
+        for rel in intent.reading.relations:
+            objs = geometry.match_objects(rel.obj, c.objects)
+            if not objs:
+                continue
+            f = geometry.relation_feature(rel.kind, rel.sign, objs, c)
+            what = {"over": "over", "side_of": "left of" if rel.sign > 0 else "right of", "away_from": "away from"}
+            phrase = f"{what[rel.kind]} the {rel.obj}"
+            kept = [k for k in available if f[k] > 0]
+            if want in kept:
+                return want, f"{intent.why}; the {m[want].colour_name} {m[want].key} path goes {phrase}"
+            if kept:
+                k = max(kept, key=lambda k: f[k])
+                return k, (
+                    f"{intent.why}; the {m[want].key} path does not go {phrase}, the {m[k].colour_name} {m[k].key} "
+                    f"path does"
+                )
+            break  # no candidate keeps it within the horizon: the words decide below
+        a, sign = self._primary(want, ev)
+        f = feats[a] * sign
+        best = max(available, key=lambda k: f[k])
+        if want in available and (want in intent.reading.named or f[want] >= f[best] - geometry.ADEQUATE[a]):
+            return want, f"{intent.why}; the {m[want].colour_name} {m[want].key} path does it"
+        status = "is not feasible now" if want not in available else f"does not do it ({a}) best now"
+        return best, (
+            f"{intent.why}; {m[want].key} {status}, the {m[best].colour_name} {m[best].key} path is the feasible "
+            f"one that does it most"
+        )

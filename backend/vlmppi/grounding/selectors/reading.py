@@ -1,0 +1,305 @@
+"""How the offline selector reads an instruction: the generic machinery, no mode in it.
+
+An instruction becomes a ``Reading``: evidence per *aspect* (side + left / - right, height + high,
+speed + fast, clearance + far from obstacles, directness + straight, wall + close along a wall), the
+modes it names outright (name, colour or index), the objects it places the route against ("over the
+table", "past the sofa on its right") and whether it is a command that is not about the route at all
+(land, hover, turn ninety degrees). Which mode serves which aspect is the modes' own data
+(``Mode.selector_hints``); this module only knows English.
+
+Steps: lower case and contractions expanded; typos corrected against the words below (a word is left
+alone when the embedding model's vocabulary holds it as a common word); the text split into clauses;
+in each clause the cues are matched longest first, and a cue after a negator in the same clause
+(not, no, never, avoid, stay off, instead of, ...) counts with its meaning negated: "don't go left" is
+evidence for the right, "don't go near the walls" for clearance. A clause that only says where things
+are ("there's a sofa on the left") counts the place half, and against it unless it speaks of space.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+from .lexicon import (
+    ASPECTS,
+    CANDIDATE_NOUN,
+    CLAUSE,
+    COLOUR_SYNONYMS,
+    CONTRACTIONS,
+    CUE_WORDS,
+    FILLER,
+    HOMOPHONES,
+    INDEX,
+    LEXICON,
+    LOCATIVE,
+    NEGATION_SPAN,
+    NEGATOR,
+    NOT_A_SIDE,
+    NOT_ROUTE,
+    NUMBER_WORDS,
+    SIDE,
+    SPACE_WORDS,
+)
+
+
+@dataclass
+class Cue:
+    aspect: str
+    weight: float  # signed: + = the aspect's positive pole
+    position: int  # character offset in the normalised text (earlier = said first)
+    text: str
+
+
+@dataclass
+class Relation:
+    """The route placed against a named thing: kind over | side_of (sign + = the drone LEFT of it) |
+    away_from."""
+
+    kind: str
+    obj: str
+    sign: float
+    position: int
+
+
+@dataclass
+class Reading:
+    text: str  # normalised, typos corrected
+    clean: str  # without politeness and filler: what the embedding reads
+    cues: list[Cue] = field(default_factory=list)
+    named: dict[int, float] = field(default_factory=dict)  # mode index -> +1 per naming, -1 per negated naming
+    named_at: dict[int, int] = field(default_factory=dict)
+    relations: list[Relation] = field(default_factory=list)
+    not_route: bool = False
+    corrections: list[tuple[str, str]] = field(default_factory=list)
+
+    def evidence(self) -> dict[str, float]:
+        out = dict.fromkeys(ASPECTS, 0.0)
+        for c in self.cues:
+            out[c.aspect] += c.weight
+        return out
+
+    def first_said(self, aspect: str) -> int:
+        return min((c.position for c in self.cues if c.aspect == aspect and c.weight > 0), default=10**9)
+
+
+def normalise(text: str) -> str:
+    t = text.lower().replace("\u2019", "'").replace("\u2018", "'")
+    for pattern, repl in CONTRACTIONS:
+        t = re.sub(pattern, repl, t)
+    t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)  # left-hand, high-fly
+    t = re.sub(r"[^a-z0-9#,;.!?:' ]+", " ", t)
+    return " ".join(t.split())
+
+
+@lru_cache(maxsize=1)
+def _common_words() -> frozenset[str]:
+    """Whole words among the first 12000 entries of the encoder's WordPiece vocabulary (ordered by
+    frequency): a word there is English, not a typo, and is never corrected."""
+    from tokenizers import Tokenizer
+
+    from ..embedding import model_dir
+
+    vocab = Tokenizer.from_file(str(model_dir() / "tokenizer.json")).get_vocab()
+    return frozenset(w for w, i in vocab.items() if i < 12000 and w.isalpha())
+
+
+def damerau(a: str, b: str) -> int:
+    """Optimal string alignment distance (insert, delete, substitute, swap two neighbours)."""
+    d = [[0] * (len(b) + 1) for _ in range(len(a) + 1)]
+    for i in range(len(a) + 1):
+        d[i][0] = i
+    for j in range(len(b) + 1):
+        d[0][j] = j
+    for i in range(1, len(a) + 1):
+        for j in range(1, len(b) + 1):
+            cost = 0 if a[i - 1] == b[j - 1] else 1
+            d[i][j] = min(d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost)
+            if i > 1 and j > 1 and a[i - 1] == b[j - 2] and a[i - 2] == b[j - 1]:
+                d[i][j] = min(d[i][j], d[i - 2][j - 2] + 1)
+    return d[len(a)][len(b)]
+
+
+def correct_typos(text: str, extra_words: frozenset[str] = frozenset()) -> tuple[str, list[tuple[str, str]]]:
+    """Each word that is neither a cue word nor common English, replaced by the one cue (or scene) word
+    within 1 edit (2 for words of 7 letters or more), when exactly one is that close."""
+    vocab = CUE_WORDS | extra_words
+    common = _common_words()
+    out, fixes = [], []
+    for w in text.split(" "):
+        core = w.strip(",;.!?:")
+        if core in HOMOPHONES:
+            fixes.append((core, HOMOPHONES[core]))
+            out.append(w.replace(core, HOMOPHONES[core]))
+            continue
+        if len(core) < 3 or not core.isalpha() or core in vocab or core in common:
+            out.append(w)
+            continue
+        limit = 2 if len(core) >= 7 else 1
+        scored = sorted((damerau(core, v), v) for v in vocab if abs(len(v) - len(core)) <= limit)
+        best = [v for dist, v in scored if dist <= limit and dist == scored[0][0]] if scored else []
+        if len(best) == 1:
+            fixes.append((core, best[0]))
+            w = w.replace(core, best[0])
+        out.append(w)
+    return " ".join(out), fixes
+
+
+def _flip(effects: tuple) -> tuple:
+    return tuple((a, -w) for a, w in effects)
+
+
+PLACE_WORDS = re.compile(r"\b(?:left|right|port|starboard|middle|centre|center|central|floor|ground|ceiling)\b")
+HEADING = re.compile(r"\bdegrees?\b|\bturn around\b|\bspin\b|\brotate\b|\byaw\b")
+
+
+def _clauses(t: str) -> list[tuple[int, str]]:
+    out, start = [], 0
+    for m in CLAUSE.finditer(t):
+        out.append((start, t[start : m.start()]))
+        start = m.end()
+    out.append((start, t[start:]))
+    return [(s, c) for s, c in out if c.strip()]
+
+
+def _negation_spans(clause: str) -> list[tuple[int, int, int]]:
+    """(negator start, negator end, end of its reach) in the clause's characters."""
+    spans = []
+    for m in NEGATOR.finditer(clause):
+        rest = clause[m.end() :].split(" ")
+        reach = m.end() + len(" ".join(rest[: NEGATION_SPAN + 1]))
+        spans.append((m.start(), m.end(), reach))
+    return spans
+
+
+def _negated(spans, start: int, end: int) -> bool:
+    return any(ne <= start < reach and not (ns >= start and ne <= end) for ns, ne, reach in spans)
+
+
+def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Reading:
+    """The Reading of ``text`` given the mode catalog (names and colours) and the scene's object words."""
+    name_words = frozenset(w for m in modes for w in m.name.lower().split())
+    t, fixes = correct_typos(normalise(text), object_words | name_words)
+    clean = " ".join(FILLER.sub(" ", t).replace(",", " ").split()) or t
+    r = Reading(text=t, clean=clean, corrections=fixes, not_route=bool(NOT_ROUTE.search(t)))
+    for offset, clause in _clauses(t):
+        c = _Clause(r, clause, offset)
+        _read_names(r, modes, c)
+        _read_relations(r, c)
+        side_taken = list(c.taken)  # a side word inside a wall phrase ("hug the right wall") still counts
+        matches = []
+        for pattern, effects, neg_effects in LEXICON:
+            for m in re.finditer(pattern, clause):
+                matches.append((m.end() - m.start(), m.start(), m.end(), effects, neg_effects))
+        for _, s, e, effects, neg_effects in sorted(matches, key=lambda x: (-x[0], x[1])):
+            if not c.claim(s, e):
+                continue
+            neg = c.negated(s, e)
+            for aspect, w in (neg_effects or _flip(effects)) if neg else effects:
+                c.add(aspect, w, s, clause[s:e])
+        for m in SIDE.finditer(clause):
+            if side_taken[m.start()] or any(n.start() <= m.start() < n.end() for n in NOT_A_SIDE.finditer(clause)):
+                continue
+            sign = 1.0 if m.group(1) in ("left", "port") else -1.0
+            c.add("side", -sign if c.negated(m.start(), m.end()) else sign, m.start(), m.group(1))
+    return r
+
+
+class _Clause:
+    """One clause being read: its negators' reach, the characters already matched, and how its cues count."""
+
+    def __init__(self, r: Reading, clause: str, offset: int):
+        self.r, self.text, self.offset = r, clause, offset
+        self.spans = _negation_spans(clause)
+        self.taken = [False] * (len(clause) + 1)
+        # a clause that says where things are: its place words count half, and against the place unless
+        # it speaks of space ("there's a sofa on the left" is no wish to go left)
+        self.place_sign = None
+        if LOCATIVE.search(clause):
+            self.place_sign = 0.5 if SPACE_WORDS.search(clause) else -0.5
+        self.heading = bool(HEADING.search(clause))  # "turn left ninety degrees": a heading, not a side
+
+    def add(self, aspect: str, weight: float, start: int, matched: str) -> None:
+        if self.place_sign is not None and PLACE_WORDS.search(matched):
+            weight *= self.place_sign
+        if self.heading and aspect == "side":
+            return
+        self.r.cues.append(Cue(aspect, weight, self.offset + start, matched))
+
+    def claim(self, start: int, end: int) -> bool:
+        if any(self.taken[start:end]):
+            return False
+        self.taken[start:end] = [True] * (end - start)
+        return True
+
+    def negated(self, start: int, end: int) -> bool:
+        return _negated(self.spans, start, end)
+
+
+def _read_names(r: Reading, modes, c: _Clause) -> None:
+    """Modes named outright: by name ("high fly mode"), colour ("the cyan line") or index ("option 3")."""
+    clause, offset = c.text, c.offset
+    found = []
+    for m in modes:
+        words = m.name.lower().replace("centre", "center").split()
+        pattern = r"\b" + r" ?".join(words).replace("center", "cent(?:er|re)") + r"\b"
+        if len(words) == 1:  # a one-word name is an ordinary word too ("shortest flight time"): it names the
+            # mode only before a noun for an option, or alone
+            pattern = r"(?:^ *(?:the |use |take |go |fly |be )?)" + pattern + r"(?= " + CANDIDATE_NOUN + r"\b| *$)|"
+            pattern += r"\b" + words[0] + r"(?= " + CANDIDATE_NOUN + r"\b)"
+        found += [(x.start(), x.end(), m.index) for x in re.finditer(pattern, clause)]
+        for syn in sorted(COLOUR_SYNONYMS.get(m.colour_name, (m.colour_name,)), key=len, reverse=True):
+            colour = r"\b" + syn + r"\b(?= " + CANDIDATE_NOUN + r"\b| *$)"
+            found += [(x.start(), x.end(), m.index) for x in re.finditer(colour, clause)]
+    for x in INDEX.finditer(clause):
+        i = NUMBER_WORDS.get(x.group(1), None)
+        i = int(x.group(1)) if i is None else i
+        if i < len(modes):
+            found.append((x.start(), x.end(), i))
+    if re.fullmatch(r" *[0-5] *", clause):
+        found.append((0, len(clause), int(clause.strip())))
+    for s, e, i in sorted(found, key=lambda f: (f[0], -(f[1] - f[0]))):
+        if not c.claim(s, e):
+            continue
+        sign = -1.0 if c.negated(s, e) else 1.0
+        r.named[i] = r.named.get(i, 0.0) + sign
+        r.named_at.setdefault(i, offset + s)
+
+
+def _read_relations(r: Reading, c: _Clause) -> None:
+    """Routes placed against things; each adds its aspect (over: height, a side: side, away: clearance)."""
+    from .lexicon import NOT_A_THING, RELATIONS
+
+    clause, offset, add = c.text, c.offset, c.add
+    for kind, pattern in RELATIONS:
+        for m in re.finditer(pattern, clause):
+            thing = m.group(1).strip()
+            words = thing.split(" ")
+            if words[0] in NOT_A_THING or words[-1] in NOT_A_THING or words[-1] in CUE_WORDS:
+                continue
+            if not c.claim(m.start(), m.end()):
+                continue
+            neg = c.negated(m.start(), m.end())
+            sgn = -1.0 if neg else 1.0
+            text = clause[m.start() : m.end()]
+            if kind == "over":
+                add("height", sgn, m.start(), "over")
+                r.relations.append(Relation("over", thing, sgn, offset + m.start()))
+            elif kind in ("left_of", "right_of"):
+                side = 1.0 if kind == "left_of" else -1.0
+                add("side", sgn * side, m.start(), kind)
+                r.relations.append(Relation("side_of", thing, sgn * side, offset + m.start()))
+            elif kind == "pass_on":  # pass X on its right: the drone on X's right
+                side = 1.0 if m.group(2) == "left" else -1.0
+                add("side", sgn * side, m.start(), kind)
+                r.relations.append(Relation("side_of", thing, sgn * side, offset + m.start()))
+            elif kind == "keep_on":  # keep X on your left: the drone passes right of X; "close" on your
+                named = 1.0 if m.group(3) == "left" else -1.0  # left: it hugs that side, X beside it
+                close = bool(m.group(2).strip())
+                add("side", sgn * (named if close else -named), m.start(), text)
+                if close:
+                    add("wall", 0.5 * sgn, m.start(), text)
+                r.relations.append(Relation("side_of", thing, -named * sgn, offset + m.start()))
+            elif kind == "away_from":
+                add("clearance", sgn, m.start(), text)
+                r.relations.append(Relation("away_from", thing, sgn, offset + m.start()))
