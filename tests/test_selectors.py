@@ -2,14 +2,11 @@
 openai and gemini clients against local servers speaking their protocols."""
 
 import io
-import sys
 
 import numpy as np
 import pytest
-import yaml
 from PIL import Image
 
-from conftest import ROOT
 from fake_vlm import FakeVlm, gemini_image_and_prompt, openai_image_and_prompt
 from vlmppi.config import GeminiSelectorConfig, OfflineSelectorConfig, OpenAISelectorConfig
 from vlmppi.grounding.selectors import SelectorError, parse_choice
@@ -76,21 +73,67 @@ def offline():
     return OfflineSelector(OfflineSelectorConfig())
 
 
-def test_offline_paraphrase_accuracy(offline):
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    from offline_selector_accuracy import accuracy
+@pytest.mark.parametrize(
+    "text,key",
+    [
+        ("don't go left, keep right", "right_hug"),
+        ("not the left", "right_hug"),  # a negated side is evidence for the other
+        ("don't go near the walls", "safe_center"),  # a negated nearness is clearance
+        ("no detours", "shortest"),
+        ("don't dawdle", "aggressive"),
+        ("don't stay low", "high_fly"),
+        ("don't climb", "shortest"),  # only rules one out: the default of the rest
+        ("switch to the high fly mode", "high_fly"),  # named outright
+        ("aggressive mode please", "aggressive"),
+        ("the cyan one", "high_fly"),  # its colour
+        ("option 3", "right_hug"),  # its index
+        ("keep to the lfet", "left_hug"),  # a typo
+        ("could you please, if you don't mind, fly a bit higher, thanks", "high_fly"),  # politeness and filler
+        ("drone, expedite to the target, over", "aggressive"),  # radio: "over" at the end is not a height
+        ("minimum distance to the goal", "shortest"),  # distance travelled, not distance from obstacles
+        ("keep your distance from everything", "safe_center"),
+        ("pass the table on its right", "right_hug"),
+        ("keep the table on your right", "left_hug"),  # the drone passes left of it
+        ("fly over the sofa", "high_fly"),
+    ],
+)
+def test_offline_reads(offline, text, key):
+    assert MODES[offline.intended_mode(text)[0]].key == key
 
-    phrases = yaml.safe_load((ROOT / "benchmarks" / "paraphrases.yaml").read_text())
-    assert all(len(v) >= 10 for v in phrases.values()) and set(phrases) == {m.key for m in MODES}
-    res = accuracy(offline, phrases)
-    assert res["overall"] >= 0.95, res["misses"]
+
+def test_offline_named_mode_outranks_the_words(offline):
+    intent = offline.understand("go fast, but take the green path")
+    assert MODES[intent.index].key == "safe_center" and "named outright" in intent.why
+    intent = offline.understand("not the red line, go quickly")  # a negated naming rules that mode out
+    assert MODES[intent.index].key != "aggressive"
 
 
-def test_offline_negation_and_no_match(offline):
-    assert MODES[offline.intended_mode("don't go left, keep right")[0]].key == "right_hug"
+def test_offline_tie_rule_names_both(offline):
+    intent = offline.understand("hurry, keep left")
+    assert MODES[intent.index].key == "left_hug"  # a route word outranks a manner word
+    assert {MODES[i].key for i in intent.tie} >= {"left_hug", "aggressive"} and "by the rule" in intent.why
+    intent = offline.understand("quickly and carefully")  # two manner words: the first said
+    assert MODES[intent.index].key == "aggressive" and len(intent.tie) == 2
+
+
+@pytest.mark.parametrize("text", ["what's the weather like in Lisbon", "land now", "how much battery is left", "xyzzy"])
+def test_offline_says_none_rather_than_guess(offline, text):
     with pytest.raises(SelectorError) as e:
-        offline.intended_mode("what's the weather like in Lisbon")
-    assert e.value.cause == "no_match"
+        offline.intended_mode(text)
+    assert e.value.cause == "no_match" and "fits no mode" in str(e.value)
+
+
+def test_offline_reads_the_mode_catalog_only(offline):
+    """Per-mode data comes from the catalog: a catalog with other phrasings and hints changes the reading."""
+    import dataclasses
+
+    from vlmppi.grounding.selectors.offline import OfflineSelector
+
+    swapped = list(MODES)
+    swapped[2] = dataclasses.replace(MODES[2], selector_hints=(("height", 1.0),))  # left_hug now "serves" height
+    swapped[4] = dataclasses.replace(MODES[4], selector_hints=(("side", 1.0),))
+    other = OfflineSelector(OfflineSelectorConfig(), encoder=offline.encoder, modes=swapped)
+    assert other.intended_mode("climb up high")[0] == 2 and other.intended_mode("keep left")[0] == 4
 
 
 def fake_candidates(feasible=(True,) * 6, lateral=(0.0, 0.1, 0.8, -0.8, 0.0, 0.05)):
@@ -124,6 +167,48 @@ def test_offline_checks_the_geometry(offline):
     assert c.key == "safe_center"
     with pytest.raises(SelectorError):
         offline.select(None, "keep left", fake_candidates(feasible=(False,) * 6), "")
+
+
+def test_offline_geometry_in_a_room_it_has_never_seen(offline):
+    """A mission along -y (left is +x) at another height: left, high and fast are measured in its frame."""
+    c = fake_candidates()
+    turn = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # +x -> -y, +y -> +x
+    s = c.states.copy()
+    s[:, :, 0:3] = s[:, :, 0:3] @ turn.T + np.array([5.0, 2.0, 0.5])
+    s[:, :, 3:6] = s[:, :, 3:6] @ turn.T
+    rotated = Candidates(s, c.feasible, c.min_gap, np.array([5.0, 2.0, 1.5]), np.array([1.0, 0.0, 0.0]),
+                         np.array([0.0, -1.0, 0.0]))  # fmt: skip
+    for text, key in (("keep to the left", "left_hug"), ("stay on the right", "right_hug"), ("fly high", "high_fly"),
+                      ("as fast as you can", "aggressive"), ("safety first", "safe_center")):  # fmt: skip
+        assert offline.select(None, text, rotated, "").key == key, text
+
+
+def with_objects(c, *objects):
+    from vlmppi.grounding.selectors.geometry import SceneObject, singular
+
+    c.objects = tuple(SceneObject(n, frozenset([singular(n)]), np.array(lo), np.array(hi)) for n, lo, hi in objects)
+    return c
+
+
+def test_offline_object_relations_use_the_scene(offline):
+    # a crate 1.5-2.5 m ahead across the axis (0.2 m right to 0.6 m left of it), 0.9 m tall: right_hug
+    # (0.4-0.67 m right where it passes) goes right of it, high_fly (1.5-1.8 m up) over it
+    crate = ("crate", [1.5, -0.2, 0.0], [2.5, 0.6, 0.9])
+    c = offline.select(None, "pass the crate on its right", with_objects(fake_candidates(), crate), "")
+    assert c.key == "right_hug" and "right of the crate" in c.reason
+    c = offline.select(None, "fly over the crate", with_objects(fake_candidates(), crate), "")
+    assert c.key == "high_fly" and "over the crate" in c.reason
+    # the high_fly candidate is infeasible: the feasible one that clears the crate's top is taken
+    feas = (True, True, True, True, False, True)
+    c = offline.select(None, "go over the crate", with_objects(fake_candidates(feasible=feas), crate), "")
+    assert c.key != "high_fly" and "not feasible" in c.reason
+    # a thing the scene does not have: the words decide, and the reason does not pretend otherwise
+    c = offline.select(None, "pass the piano on its left", with_objects(fake_candidates(), crate), "")
+    assert c.key == "left_hug" and "piano" not in c.reason
+    # beyond the horizon (the candidates end at 3 m): going by the words
+    far = ("table", [6.0, -0.5, 0.0], [7.0, 0.5, 0.75])
+    c = offline.select(None, "fly over the table", with_objects(fake_candidates(), far), "")
+    assert c.key == "high_fly" and "does not reach the table" in c.reason
 
 
 JPEG = None

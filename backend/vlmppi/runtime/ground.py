@@ -11,6 +11,7 @@ from ..grounding.prompt import selection_prompt
 from ..grounding.scheduler import check_instruction
 from ..grounding.selectors import SelectorError, make_selector
 from ..grounding.selectors.base import Candidates
+from ..grounding.selectors.geometry import scene_objects
 from ..modes import MODES
 from ..planning.ensemble import MppiEnsemble, heading_to_goal
 from ..sim.vehicle import MujocoVehicle
@@ -46,6 +47,7 @@ def ground(
             mission_start=m.start,
             n_lat=m.n_lat,
             n_long=m.n_long,
+            objects=scene_objects(scene),
         )
         cam = PinholeCamera.from_config(settings.camera)
         image = vehicle.render_fpv()
@@ -67,7 +69,7 @@ def ground(
         for text in prompts:
             t0 = time.monotonic()
             try:
-                choice = selector.select(jpeg, text, cands, selection_prompt(text, cands.available))
+                choice = selector.select(jpeg, text, cands, selection_prompt(text, cands.available, flown=None))
                 out.append(
                     {
                         "prompt": text,

@@ -168,6 +168,7 @@ class MissionLoop:
         for _ in range(self.settings.grounding.query_iterations):
             cand = qp.step(x_pred)
         from ..grounding.selectors.base import Candidates
+        from ..grounding.selectors.geometry import scene_objects
 
         m = self.scene.mission
         candidates = Candidates(
@@ -177,6 +178,7 @@ class MissionLoop:
             mission_start=m.start,
             n_lat=m.n_lat,
             n_long=m.n_long,
+            objects=scene_objects(self.scene),
         )
         image = depth = None
         if (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):

@@ -21,9 +21,9 @@ import numpy as np
 ADEQUATE = {"side": 0.15, "height": 0.2, "speed": 0.2, "clearance": 0.1, "directness": 0.15, "wall": 0.15}
 SYNONYMS = {
     "couch": "sofa", "settee": "sofa", "television": "tv", "telly": "tv", "screen": "monitor",
-    "bookcase": "bookshelf", "shelving": "shelf", "column": "pillar", "post": "pillar", "pole": "pillar",
+    "bookcase": "bookshelf", "shelving": "shelf", "column": "pillar",
     "carton": "box", "crate": "box", "trash": "bin", "wastebasket": "bin", "dustbin": "bin",
-    "cupboard": "cabinet", "dresser": "cabinet", "seat": "chair", "stool": "chair", "armchair": "armchair",
+    "cupboard": "cabinet", "dresser": "cabinet", "stool": "chair",
     "copier": "printer", "board": "whiteboard", "flowers": "plant", "pot": "plant", "light": "lamp",
 }  # fmt: skip
 PARTS = frozenset(
@@ -54,7 +54,7 @@ PARTS = frozenset(
 def singular(word: str) -> str:
     w = SYNONYMS.get(word, word)
     for end, repl in (("ves", "f"), ("ies", "y"), ("xes", "x"), ("ses", "s"), ("s", "")):
-        if w.endswith(end) and len(w) > len(end) + 2 and not w.endswith("ss"):
+        if w.endswith(end) and len(w) > len(end) + 1 and not w.endswith("ss"):
             w = w[: -len(end)] + repl
             break
     return SYNONYMS.get(w, w)
@@ -97,10 +97,11 @@ def match_objects(thing: str, objects) -> list[SceneObject]:
     if not words:
         return []
     both = [o for o in objects if all(w in o.words for w in words)]
-    if both:
+    if both or len(words) == 1 and words[0] in PARTS:
         return both
-    head = [o for o in objects if words[-1] in o.words and not (o.words <= PARTS)]
-    return head
+    # the head noun, unless it names a part ("tv stand" is not any stand): then the word before it
+    word = words[0] if words[-1] in PARTS else words[-1]
+    return [o for o in objects if word in o.words]
 
 
 def aspect_features(c) -> dict[str, np.ndarray]:

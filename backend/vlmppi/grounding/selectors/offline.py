@@ -209,12 +209,15 @@ class OfflineSelector:
             kept = [k for k in available if f[k] > 0]
             if want in kept:
                 return want, f"{intent.why}; the {m[want].colour_name} {m[want].key} path goes {phrase}"
-            if kept:
+            if kept and want in available and f[want] <= 0:  # its path does not; another's does
                 k = max(kept, key=lambda k: f[k])
                 return k, (
                     f"{intent.why}; the {m[want].key} path does not go {phrase}, the {m[k].colour_name} {m[k].key} "
                     f"path does"
                 )
+            if want in available and np.isnan(f[want]):
+                why = f"{intent.why}; its path does not reach the {rel.obj} within the horizon, going by the words"
+                return want, why
             break  # no candidate keeps it within the horizon: the words decide below
         a, sign = self._primary(want, ev)
         f = feats[a] * sign
