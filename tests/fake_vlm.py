@@ -22,10 +22,14 @@ class FakeVlm:
     """behaviour: "answer" (the JSON below), "sleep" (slower than any timeout), "500", "garbage",
     "fenced", "digit", "out_of_range", "empty"."""
 
-    def __init__(self, answer_index: int = 3, behaviour: str = "answer", sleep_s: float = 3.0):
+    def __init__(
+        self, answer_index: int = 3, behaviour: str = "answer", sleep_s: float = 3.0, answer_fn=None, fail_every=0
+    ):
         self.answer_index = answer_index
         self.behaviour = behaviour
         self.sleep_s = sleep_s
+        self.answer_fn = answer_fn  # prompt text -> index: a model that reads the prompt (vlm-bench tests)
+        self.fail_every = fail_every  # every n-th request answers HTTP 500
         self.requests: list[dict] = []
         self.port = free_port()
         self.server = ThreadingHTTPServer(("127.0.0.1", self.port), self._handler())
@@ -44,8 +48,10 @@ class FakeVlm:
         self.server.shutdown()
         self.server.server_close()
 
-    def answer_text(self) -> str:
+    def answer_text(self, body: dict | None = None) -> str:
         b = self.behaviour
+        if self.answer_fn is not None and body is not None:
+            return json.dumps({"index": int(self.answer_fn(prompt_text(body))), "reason": "read the prompt"})
         if b == "garbage":
             return "I think the drone should probably do something sensible here."
         if b == "fenced":
@@ -83,11 +89,11 @@ class FakeVlm:
                 )
                 if fake.behaviour == "sleep":
                     time.sleep(fake.sleep_s)
-                if fake.behaviour == "500":
+                if fake.behaviour == "500" or (fake.fail_every and len(fake.requests) % fake.fail_every == 0):
                     return self._send(
                         500, {"error": {"code": 500, "message": "model overloaded", "status": "INTERNAL"}}
                     )
-                text = fake.answer_text()
+                text = fake.answer_text(body)
                 if self.path.endswith("/chat/completions"):
                     return self._send(
                         200,
@@ -113,6 +119,14 @@ class FakeVlm:
                 self._send(404, {"error": {"code": 404, "message": f"no route {self.path}"}})
 
         return H
+
+
+def prompt_text(body: dict) -> str:
+    """The text part of an OpenAI chat request or a Gemini generateContent request."""
+    if "messages" in body:
+        content = body["messages"][0]["content"]
+        return next(c["text"] for c in content if c["type"] == "text") if isinstance(content, list) else content
+    return next(p["text"] for p in body["contents"][0]["parts"] if "text" in p)
 
 
 def openai_image_and_prompt(req: dict) -> tuple[bytes, str]:

@@ -1,4 +1,4 @@
-"""vlmppi command line: fly | bench | table (more commands join as their rooms land).
+"""vlmppi command line: fly | ground | vlm-bench | serve | eval | table | bench | ... (see --help).
 
 Every bad input ends in one line on stderr and exit code 2, never a traceback.
 """
@@ -93,6 +93,10 @@ def cmd_ground(args) -> int:
     from .grounding.selectors import SelectorError
     from .runtime.ground import ground
 
+    if args.dataset:
+        return _ground_dataset(args)
+    if not args.prompt:
+        raise UsageError("give --prompt TEXT (repeatable), or --dataset DIR to render a benchmark set")
     settings, scene = _load(args)
     try:
         res = ground(settings, scene, args.prompt, overlay_path=args.overlay, seed=args.seed)
@@ -104,6 +108,67 @@ def cmd_ground(args) -> int:
     else:
         for r in res:
             print(f"{r['prompt']!r} -> {r['index']} {r['key']} ({r['outcome']}, {r['latency_s']:.3f} s): {r['reason']}")
+    return 0
+
+
+def _ground_dataset(args) -> int:
+    from .config import Settings
+    from .eval.vlm_dataset import build_dataset
+    from .world.scene import list_scenes
+
+    settings = _apply_args(Settings(), args)
+    if args.generated < 0 or args.frames < 1 or args.per_frame < 1:
+        raise UsageError("--generated must be >= 0, --frames and --per-frame >= 1")
+    out = Path(args.dataset)
+    if out.exists() and any(out.iterdir()):
+        raise UsageError(f"{out} exists and is not empty: give a new folder")
+    res = build_dataset(
+        settings,
+        out,
+        list_scenes(settings.world.scenes_dir),
+        generated=args.generated,
+        frames_per_room=args.frames,
+        per_frame=args.per_frame,
+        part=args.part,
+        seed=args.seed,
+    )
+    print(json.dumps(res) if args.json else f"wrote {res['items']} items ({res['frames']} frames) to {out}")
+    return 0
+
+
+def cmd_vlm_bench(args) -> int:
+    from .config import Settings
+    from .eval.vlm_bench import DatasetError, format_bench, load_manifest, run_bench
+    from .grounding.selectors import SelectorError, make_selector
+
+    settings = Settings()
+    g = settings.grounding
+    if args.base_url:
+        g.openai.base_url = args.base_url
+        g.gemini.base_url = args.base_url
+    if args.model:
+        g.openai.model = args.model
+        g.gemini.model = args.model
+    if args.timeout is not None:
+        if args.timeout <= 0:
+            raise UsageError(f"--timeout must be > 0, got {args.timeout}")
+        g.timeout_s = args.timeout
+    if args.limit is not None and args.limit < 1:
+        raise UsageError(f"--limit must be >= 1, got {args.limit}")
+    try:
+        load_manifest(Path(args.dir))
+        selector = make_selector(settings, args.selector)
+    except (DatasetError, SelectorError) as e:
+        raise UsageError(str(e)) from None
+
+    def progress(done, total):
+        if not args.json:
+            print(f"\r{done}/{total} items", end="\n" if done == total else "", file=sys.stderr, flush=True)
+
+    res = run_bench(selector, Path(args.dir), limit=args.limit, progress=progress)
+    if args.out:
+        Path(args.out).write_text(json.dumps(res, indent=1))
+    print(json.dumps(res) if args.json else format_bench(res))
     return 0
 
 
@@ -330,12 +395,32 @@ def build_parser() -> argparse.ArgumentParser:
 
     g = sub.add_parser("ground", help="plan the candidates at the start, draw the overlay, ask the selector")
     _scene_args(g)
-    g.add_argument("--prompt", action="append", required=True, help="an instruction (repeatable)")
+    g.add_argument("--prompt", action="append", help="an instruction (repeatable)")
     g.add_argument("--selector", choices=["offline", "openai", "gemini"])
     g.add_argument("--overlay", help="save the overlay image (PNG)")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--json", action="store_true", help="last stdout line: one JSON object, or a list for many prompts")
+    g.add_argument(
+        "--dataset", metavar="DIR", help="render a VLM benchmark set into DIR (every bundled scene + generated rooms)"
+    )
+    g.add_argument("--generated", type=int, default=2, help="--dataset: generated rooms besides the bundled ones")
+    g.add_argument("--frames", type=int, default=3, help="--dataset: frames per room, 2.5 s apart along a flight")
+    g.add_argument("--per-frame", type=int, default=6, help="--dataset: instructions per frame")
+    g.add_argument("--part", choices=["heldout", "learn"], default="heldout", help="--dataset: instruction set part")
     g.set_defaults(fn=cmd_ground)
+
+    vb = sub.add_parser(
+        "vlm-bench", help="ask a selector every item of a dataset (ground --dataset): accuracy, latency"
+    )
+    vb.add_argument("dir", help="a folder made by `vlmppi ground --dataset DIR`")
+    vb.add_argument("--selector", choices=["openai", "gemini", "offline"], required=True)
+    vb.add_argument("--base-url", help="the endpoint (Ollama: http://127.0.0.1:11434/v1, vLLM, llama.cpp)")
+    vb.add_argument("--model", help="the model name the endpoint serves")
+    vb.add_argument("--timeout", type=float, help="seconds per answer (default grounding.timeout_s)")
+    vb.add_argument("--limit", type=int, help="only the first N items")
+    vb.add_argument("--out", help="also write the result as JSON to this file")
+    vb.add_argument("--json", action="store_true", help="print the result as one JSON line instead of the table")
+    vb.set_defaults(fn=cmd_vlm_bench)
 
     sv = sub.add_parser("serve", help="the operator console: mission loop, API, page and 3D view")
     _scene_args(sv)
