@@ -154,6 +154,8 @@ function connect() {
   };
 }
 
+const openPrompts = new Set();  // decisions (by t_query) whose prompt is shown under their row
+
 async function refreshDecisions() {
   try {
     const r = await fetch("/api/decisions");
@@ -173,6 +175,23 @@ async function refreshDecisions() {
         tr.append(td);
       });
       body.append(tr);
+      if (d.prompt) {  // the decision's details: exactly what the selector was asked; click the row to show
+        tr.classList.add("has-prompt");
+        tr.title = "click: the prompt the selector was asked";
+        tr.onclick = () => { openPrompts.has(d.t_query) ? openPrompts.delete(d.t_query) : openPrompts.add(d.t_query); refreshDecisions(); };
+        if (openPrompts.has(d.t_query)) {
+          const detail = document.createElement("tr");
+          detail.className = "prompt-row";
+          const td = document.createElement("td");
+          td.colSpan = 6;
+          const pre = document.createElement("pre");
+          pre.className = "prompt";
+          pre.textContent = d.prompt;
+          td.append(pre);
+          detail.append(td);
+          body.append(detail);
+        }
+      }
     }
   } catch (e) { /* the connection indicator says it */ }
 }

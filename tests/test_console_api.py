@@ -142,6 +142,8 @@ def test_a_whole_mission_over_the_api(server):
 
     decisions = httpx.get(server.url + "/api/decisions").json()
     assert decisions and {"t_query", "instruction", "index", "reason", "latency_s", "outcome"} <= set(decisions[0])
+    assert all(f"{m.index}: {m.name}, {m.colour_name} line" in decisions[0]["prompt"] for m in MODES)
+    assert server.state()["selector"]["last_decision"].get("prompt") is None  # the 25 Hz telemetry does not carry it
 
 
 @pytest.mark.parametrize(

@@ -67,6 +67,11 @@ def test_the_console_page_in_chromium(tmp_path):
         page.screenshot(path=str(OUT / "console.png"), full_page=True)
         rows = page.locator("#decisions tbody tr")
         expect(rows.first).to_be_visible(timeout=5000)
+        # a decision's details: the prompt the selector was asked, with the mode <-> colour mapping
+        rows.first.click()
+        prompt = page.locator("#decisions pre.prompt").first
+        expect(prompt).to_contain_text('Current operator instruction: "keep to the left"', timeout=5000)
+        expect(prompt).to_contain_text("2: Left Hug, yellow line")
 
         # the connection indicator says when the server is gone
         server.proc.terminate()

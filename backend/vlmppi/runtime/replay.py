@@ -223,7 +223,7 @@ class ReplayService(FrameSource):
         return self._snapshot
 
     def decisions(self) -> list[dict]:
-        return [decision_out(d) for d in self._decisions_at(self._t)]
+        return [decision_out(d, with_prompt=True) for d in self._decisions_at(self._t)]
 
     def trail(self) -> np.ndarray:
         return self.positions[: self.tel.index(self._t) + 1][-2000:]

@@ -225,7 +225,7 @@ class MissionService(FrameSource):
         return self._snapshot
 
     def decisions(self) -> list[dict]:
-        return [decision_out(d.as_dict()) for d in list(self.loop.grounding.decisions)]
+        return [decision_out(d.as_dict(), with_prompt=True) for d in list(self.loop.grounding.decisions)]
 
     def trail(self) -> np.ndarray:
         tr = self.loop.track

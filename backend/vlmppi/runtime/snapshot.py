@@ -12,8 +12,15 @@ from ..modes import MODES
 DECISION_FIELDS = ("t_query", "t_applied", "instruction", "selector", "outcome", "index", "key", "reason", "latency_s")
 
 
-def decision_out(d: dict | None) -> dict | None:
-    return None if d is None else {k: d.get(k) for k in DECISION_FIELDS}
+def decision_out(d: dict | None, with_prompt: bool = False) -> dict | None:
+    """A decision for the API; ``with_prompt`` adds the prompt the selector was asked (the decision log
+    shows it; the 25 Hz telemetry leaves it out)."""
+    if d is None:
+        return None
+    out = {k: d.get(k) for k in DECISION_FIELDS}
+    if with_prompt:
+        out["prompt"] = d.get("prompt") or ""
+    return out
 
 
 def mode_out(settings, index: int, enabled: bool) -> dict:

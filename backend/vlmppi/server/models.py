@@ -52,6 +52,9 @@ class DecisionOut(BaseModel):
     key: str | None
     reason: str
     latency_s: float | None
+    prompt: str | None = Field(
+        None, description="the prompt the selector was asked (GET /api/decisions; not in the telemetry stream)"
+    )
 
 
 class Candidate(BaseModel):
