@@ -162,7 +162,7 @@ def cmd_vlm_bench(args) -> int:
         raise UsageError(str(e)) from None
 
     def progress(done, total):
-        if not args.json:
+        if not args.json and sys.stderr.isatty():
             print(f"\r{done}/{total} items", end="\n" if done == total else "", file=sys.stderr, flush=True)
 
     res = run_bench(selector, Path(args.dir), limit=args.limit, progress=progress)

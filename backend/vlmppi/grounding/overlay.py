@@ -2,11 +2,12 @@
 
 Each candidate is a polyline in its mode's colour with a dark outline, clipped where it leaves the
 view (the near plane, the image border) and hidden where the depth buffer shows a nearer surface, so a
-path behind a wall is not painted over it. At the far end of each visible line sits a numbered marker
-in the line's colour (its mode index, as PIVOT-style visual prompts label their options), nudged apart
-when two ends meet. The flown mode's line is thicker; a candidate that is not on offer (infeasible,
-stalled or switched off) is dashed. A legend strip along the bottom names index, colour and mode; a
-hollow marker there means "not on offer now". The prompt (grounding/prompt.py) describes exactly this.
+path behind a wall is not painted over it. At each path's far end sits a numbered marker in its colour
+(its mode index, as PIVOT-style visual prompts label their options), also where a wall hides that end,
+pulled inside the picture when the end lies outside it, nudged apart when two ends meet. The flown
+mode's line is thicker; a candidate that is not on offer (infeasible, stalled or switched off) is
+dashed. A legend strip along the bottom names index, colour and mode; a hollow marker there means "not
+on offer now", a grey name "out of view". The prompt (grounding/prompt.py) describes exactly this.
 """
 
 from __future__ import annotations
@@ -227,21 +228,37 @@ def fpv_overlay(
                 _dashed(draw, pts, OUTLINE, width + 2, 11 * scale, 6 * scale)
                 _dashed(draw, pts, rgb, width, 11 * scale, 6 * scale)
     h_free = h - (legend_height(h) if legend else 0)
-    ends = {k: lines[k][-1][-1] for k in lines if lines[k]}
+    ends = {k: e for k in candidates if (e := far_end(candidates[k], R_WB, t_WB, cam)) is not None}
     for m in _place_markers(ends, r, w, h_free):
         rgb = hex_rgb(MODES[m.index].colour)
-        if np.hypot(m.xy[0] - m.anchor[0], m.xy[1] - m.anchor[1]) > r:  # moved off its line's end: a leader
+        end_in_view = 0 <= m.anchor[0] < w and 0 <= m.anchor[1] < h_free
+        if end_in_view and np.hypot(m.xy[0] - m.anchor[0], m.xy[1] - m.anchor[1]) > r:  # moved aside: a leader
             draw.line([m.anchor, m.xy], fill=OUTLINE, width=3)
             draw.line([m.anchor, m.xy], fill=rgb, width=1)
         _marker(draw, m.xy, r, m.index, rgb, hollow=not offered[m.index], ring=m.index == highlight)
     if legend:
-        _legend(img, [k for k in range(len(MODES))], offered, highlight)
+        _legend(img, [k for k in range(len(MODES))], offered, highlight, in_view=set(ends))
     return np.asarray(img)
 
 
-def _legend(img: Image.Image, keys: list[int], offered: dict[int, bool], highlight: int | None) -> None:
+def far_end(points_w: np.ndarray, R_WB: np.ndarray, t_WB: np.ndarray, cam: PinholeCamera) -> np.ndarray | None:
+    """Where the marker goes: the pixel of the trajectory's last waypoint in front of the camera (drawn even
+    when a wall hides it, so the reader sees where the path ends; outside the image it is pulled to the
+    border, without a leader); None when no waypoint is in front of the camera."""
+    pc = to_camera(points_w, R_WB, t_WB, cam)
+    front = np.nonzero(pc[:, 2] > cam.near_m)[0]
+    if len(front) == 0:
+        return None
+    x, y, z = pc[front[-1]]
+    return np.array([cam.fx * x / z + cam.cx, cam.fy * y / z + cam.cy])  # _place_markers pulls it inside
+
+
+def _legend(
+    img: Image.Image, keys: list[int], offered: dict[int, bool], highlight: int | None, in_view: set[int]
+) -> None:
     """The strip along the bottom: for each mode its numbered marker in its colour and its name, laid out
-    left to right with the font shrunk until all six fit the width."""
+    left to right with the font shrunk until all six fit the width. A hollow marker: not on offer; a grey
+    name: its path is out of view (behind the camera)."""
     h, w = img.height, img.width
     lh = legend_height(h)
     strip = Image.new("RGBA", (w, lh), (0, 0, 0, 170))
@@ -263,7 +280,7 @@ def _legend(img: Image.Image, keys: list[int], offered: dict[int, bool], highlig
         rgb = hex_rgb(MODES[k].colour)
         on = offered.get(k, False)
         _marker(draw, (x + r, cy), r, k, rgb, hollow=not on, ring=False)
-        colour = (255, 255, 255) if on else (150, 150, 150)
+        colour = (255, 255, 255) if on and k in in_view else (150, 150, 150)
         tx = x + 2 * r + 4
         draw.text((tx, cy), MODES[k].name, fill=colour, font=f, anchor="lm")
         if k == highlight:

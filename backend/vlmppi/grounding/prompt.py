@@ -30,10 +30,11 @@ def selection_prompt(
     lines = [
         "You are choosing the flight path of a small indoor drone.",
         "The image is the drone's forward camera view. Each navigation mode's candidate path is drawn on it as a"
-        " line in the mode's colour, with a numbered circle (the mode's index) at the line's far end. The strip"
+        " line in the mode's colour, with a numbered circle (the mode's index) where the path ends. The strip"
         " along the bottom of the image is a legend: index, colour and name of every mode. The thicker line is"
         " the path being flown now. A dashed line, and a hollow circle in the legend, mark a mode that is not"
-        " available now. A path may be partly hidden behind walls or furniture, or run out of the picture.",
+        " available now. A path may be hidden behind walls or furniture (its circle still shows where it ends) or"
+        " run out of the picture; a grey name in the legend means that path is out of view.",
         "",
     ]
     earlier = (history or [])[-HISTORY_SHOWN:]

@@ -158,13 +158,15 @@ class MissionLoop:
     def _query(self, st: VehicleState) -> None:
         g = self.grounding
         L = g.latency_estimate_s
-        if self.flight_state in ("waiting", "holding"):
+        at_rest = self.flight_state in ("waiting", "holding")
+        if at_rest:
             x_pred = np.concatenate([self.hold_point, [0.0, 0.0, 0.0], [self._hold_yaw]])
         else:
             x_pred = self.reference().sample(st.t + L)  # along the trajectory being flown
         qp = self.query_planner
         qp.U = self.planner.U.clone()
-        qp.shift(L)
+        if not at_rest:  # hovering, the plan L seconds on starts where this one does: no shift
+            qp.shift(L)
         for _ in range(self.settings.grounding.query_iterations):
             cand = qp.step(x_pred)
         from ..grounding.selectors.base import Candidates

@@ -17,8 +17,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# how close to the best candidate at an aspect the intended mode's own candidate must come to be kept
-ADEQUATE = {"side": 0.15, "height": 0.2, "speed": 0.2, "clearance": 0.1, "directness": 0.15, "wall": 0.15}
+# how close to the best candidate at a route aspect the intended mode's own candidate must come to be kept
+ADEQUATE = {"side": 0.15, "height": 0.2, "wall": 0.15}
+
+
+def falls_short(aspect: str, mine: float, best: float) -> bool:
+    """Whether the intended mode's candidate fails the aspect it was chosen for, so another takes over.
+
+    A route (side, height, wall) is plain in a 3 s candidate: it fails when another goes clearly further
+    that way. A manner (speed, clearance, directness) is what the mode's cost gives the whole flight, and a
+    3 s snapshot of it is noisy (a hug's path past an open stretch has more clearance than safe-center's
+    for a moment): it fails only when it is plainly not doing it: less than the nominal 0.15 m gap while
+    another keeps more, under 60 % of the fastest speed, or heading less than half forward."""
+    if aspect in ADEQUATE:
+        return mine < best - ADEQUATE[aspect]
+    if aspect == "clearance":
+        return mine < 0.15 and best > mine + 0.1
+    if aspect == "speed":
+        return mine < 0.6 * best
+    return mine < 0.5 and best > mine + 0.3  # directness: progress along the axis per metre flown
 SYNONYMS = {
     "couch": "sofa", "settee": "sofa", "television": "tv", "telly": "tv", "screen": "monitor",
     "bookcase": "bookshelf", "shelving": "shelf", "column": "pillar",

@@ -222,9 +222,9 @@ class OfflineSelector:
         a, sign = self._primary(want, ev)
         f = feats[a] * sign
         best = max(available, key=lambda k: f[k])
-        if want in available and (want in intent.reading.named or f[want] >= f[best] - geometry.ADEQUATE[a]):
+        if want in available and (want in intent.reading.named or not geometry.falls_short(a, f[want], f[best])):
             return want, f"{intent.why}; the {m[want].colour_name} {m[want].key} path does it"
-        status = "is not feasible now" if want not in available else f"does not do it ({a}) best now"
+        status = "is not feasible now" if want not in available else f"falls short on {a} now"
         return best, (
             f"{intent.why}; {m[want].key} {status}, the {m[best].colour_name} {m[best].key} path is the feasible "
             f"one that does it most"
