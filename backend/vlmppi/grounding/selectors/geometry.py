@@ -36,6 +36,8 @@ def falls_short(aspect: str, mine: float, best: float) -> bool:
     if aspect == "speed":
         return mine < 0.6 * best
     return mine < 0.5 and best > mine + 0.3  # directness: progress along the axis per metre flown
+
+
 SYNONYMS = {
     "couch": "sofa", "settee": "sofa", "television": "tv", "telly": "tv", "screen": "monitor",
     "bookcase": "bookshelf", "shelving": "shelf", "column": "pillar",
