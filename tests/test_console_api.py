@@ -143,7 +143,7 @@ def test_a_whole_mission_over_the_api(server):
     decisions = httpx.get(server.url + "/api/decisions").json()
     assert decisions and {"t_query", "instruction", "index", "reason", "latency_s", "outcome"} <= set(decisions[0])
     assert all(f"{m.index}: {m.name}, {m.colour_name} line" in decisions[0]["prompt"] for m in MODES)
-    assert server.state()["selector"]["last_decision"].get("prompt") is None  # the 25 Hz telemetry does not carry it
+    assert not server.state()["selector"]["last_decision"]["prompt"]  # the 25 Hz telemetry does not carry it
 
 
 @pytest.mark.parametrize(
@@ -239,7 +239,7 @@ def vanish_mid_frame(port: int, request: bytes) -> None:
 
 
 def test_schema_in_shared_is_fresh():
-    from vlmppi.server.models import api_schema_text
+    from vlmppi.messages import api_schema_text
 
     assert (ROOT / "shared" / "api.schema.json").read_text() == api_schema_text(), (
         "regenerate: vlmppi schema --out shared/api.schema.json"

@@ -19,7 +19,7 @@ def norm(text: str) -> str:
 LEARN = load_instructions("learn")
 HELDOUT = load_instructions("heldout")
 SUITE = [t for texts in LANGUAGE_INSTRUCTIONS.values() for t in texts]
-REFERENCES = [p for m in MODES for p in m.selector_phrases]
+REFERENCES = [p for m in MODES for p in m.phrases]
 
 
 def test_size_styles_and_split():
@@ -35,7 +35,7 @@ def test_size_styles_and_split():
 
 def test_no_evaluation_instruction_is_a_reference_phrasing():
     refs = {norm(p) for p in REFERENCES}
-    assert all(m.selector_phrases for m in MODES)
+    assert all(m.phrases for m in MODES)
     for text in [i.text for i in HELDOUT] + SUITE:
         assert norm(text) not in refs, text
     assert not {norm(t) for t in SUITE} & refs  # the language suite uses none of them

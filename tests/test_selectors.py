@@ -125,13 +125,14 @@ def test_offline_says_none_rather_than_guess(offline, text):
 
 def test_offline_reads_the_mode_catalog_only(offline):
     """Per-mode data comes from the catalog: a catalog with other phrasings and hints changes the reading."""
-    import dataclasses
-
     from vlmppi.grounding.selectors.offline import OfflineSelector
 
+    def serving(mode, hints):
+        return type(f"Swapped{type(mode).__name__}", (type(mode),), {"selector_hints": hints})()
+
     swapped = list(MODES)
-    swapped[2] = dataclasses.replace(MODES[2], selector_hints=(("height", 1.0),))  # left_hug now "serves" height
-    swapped[4] = dataclasses.replace(MODES[4], selector_hints=(("side", 1.0),))
+    swapped[2] = serving(MODES[2], (("height", 1.0),))  # left_hug now "serves" height
+    swapped[4] = serving(MODES[4], (("side", 1.0),))
     other = OfflineSelector(OfflineSelectorConfig(), encoder=offline.encoder, modes=swapped)
     assert other.intended_mode("climb up high")[0] == 2 and other.intended_mode("keep left")[0] == 4
 

@@ -12,10 +12,11 @@ from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
 from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict, YamlConfigSettingsSource
 
 from . import REPO_ROOT
+from .modes import BY_KEY, MODES, ModeParams, load_plugin
 
 Vec4 = tuple[float, float, float, float]
 
@@ -56,6 +57,14 @@ class WorldConfig(BaseModel):
     padding_m: float = Field(0.5, ge=0, description="grid margin around the scene's geoms")
     cache_dir: Path = Field(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "vlmppi" / "esdf")
     scenes_dir: Path = REPO_ROOT / "scenes"
+    map_file: Path | None = Field(
+        None,
+        description="a scan to build the ESDF from instead of the scene's geoms: a point cloud (PLY, PCD) or a "
+        "mesh (OBJ, STL, PLY); `--map FILE`",
+    )
+    scan_sample_m: float = Field(
+        0.03, gt=0, le=0.2, description="a mesh's surfaces are sampled this densely before they are voxelised"
+    )
 
 
 class CollisionConfig(BaseModel):
@@ -81,80 +90,59 @@ class NavConfig(BaseModel):
     )
 
 
-class ShortestParams(BaseModel):
-    w_lat: float = Field(2.0, ge=0, le=100)
-    alpha_fwd: float = Field(3.0, ge=0, le=100)
+class ModesConfigBase(BaseModel):
+    """modes.<key>: each registered mode's parameters (its file declares them, with ranges); modes.plugins:
+    plug-in files to load first, so that their sections validate too."""
 
+    model_config = ConfigDict(extra="allow")
 
-class SafeCenterParams(BaseModel):
-    w_cen: float = Field(0.5, ge=0, le=100)
-    w_clr: float = Field(8.0, ge=0, le=200)
-    d_max_m: float = Field(1.0, gt=0, le=5)
-
-
-class HugParams(BaseModel):
-    w_trk: float = Field(6.0, ge=0, le=100)
-    w_barr: float = Field(40.0, ge=0, le=500)
-    delta_ref_m: float = Field(0.9, ge=0, le=5)
-
-
-class HighFlyParams(BaseModel):
-    w_z: float = Field(8.0, ge=0, le=100)
-    z_ref_m: float = Field(2.35, gt=0, le=10, description="cruise altitude")
-    z_ramp_s: float = Field(1.5, gt=0, description="z_ref(t) reaches the cruise altitude this far into the horizon")
-    descend_radius_m: float = Field(
-        1.8, ge=0, description="horizontal distance to the goal where z_ref returns to the goal's altitude"
+    plugins: list[Path] = Field(
+        default_factory=list, description="mode plug-ins (Python files) to load; `--mode-plugin FILE` adds one"
     )
-    alpha0: float = Field(3.0, ge=0, le=100, description="forward reward at t=0")
-    alpha_decay: float = Field(0.95, gt=0, le=1, description="alpha(t) = alpha0 * alpha_decay^t")
-    eta_max: float = Field(1.5, ge=0, le=100, description="eta(t) = eta_max * t / H")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _load_plugins(cls, data):
+        if isinstance(data, dict):
+            for path in data.get("plugins") or []:
+                load_plugin(path)
+        return data
+
+    @model_validator(mode="after")
+    def _plugin_sections(self):
+        for key, value in list((self.model_extra or {}).items()):
+            mode = BY_KEY.get(key)
+            if mode is None:
+                raise ValueError(f"modes.{key}: no such mode (is its plug-in in modes.plugins or --mode-plugin?)")
+            if not isinstance(value, type(mode).Params):
+                self.__pydantic_extra__[key] = type(mode).Params.model_validate(value)
+        return self
+
+    def params(self, key: str) -> ModeParams:
+        """The parameters of mode ``key``; a plug-in registered after these settings were made has its
+        defaults until ``set_params`` (a live edit) stores some. Reading stores nothing: settings passed
+        on (to eval's workers) hold no section for a mode that was not configured."""
+        value = getattr(self, key, None)
+        if value is None:
+            mode = BY_KEY.get(key)
+            if mode is None:
+                raise KeyError(key)
+            value = type(mode).Params()
+        return value
+
+    def set_params(self, key: str, value: ModeParams) -> None:
+        if key in type(self).model_fields:
+            setattr(self, key, value)
+        else:
+            self.__pydantic_extra__[key] = value
 
 
-class AggressiveParams(BaseModel):
-    beta: float = Field(6.0, ge=0, le=100)
-    w_soft: float = Field(300.0, ge=0, le=5000)
-    eps_loose_m: float = Field(0.06, ge=0, le=1)
-
-
-class ModeCommon(BaseModel):
-    v_max_mps: float = Field(1.2, gt=0, le=5)
-    bias: Vec4 = Field((0.0, 0.0, 0.0, 0.0), description="mu_bias [ax_long, ax_lat, az, yaw_rate] in the mission frame")
-    nominal_margin: bool = Field(True, description="J_coll also penalises gaps below eps_nom")
-
-
-class ShortestMode(ModeCommon, ShortestParams):
-    pass
-
-
-class SafeCenterMode(ModeCommon, SafeCenterParams):
-    v_max_mps: float = 1.0
-
-
-class LeftHugMode(ModeCommon, HugParams):
-    bias: Vec4 = (0.0, 1.5, 0.0, 0.0)
-
-
-class RightHugMode(ModeCommon, HugParams):
-    bias: Vec4 = (0.0, -1.5, 0.0, 0.0)
-
-
-class HighFlyMode(ModeCommon, HighFlyParams):
-    bias: Vec4 = (0.0, 0.0, 1.0, 0.0)
-
-
-class AggressiveMode(ModeCommon, AggressiveParams):
-    v_max_mps: float = 2.0
-    nominal_margin: bool = False
-    bias: Vec4 = (1.0, 0.0, 0.0, 0.0)
-
-
-class ModesConfig(BaseModel):
-    shortest: ShortestMode = ShortestMode()
-    safe_center: SafeCenterMode = SafeCenterMode()
-    left_hug: LeftHugMode = LeftHugMode()
-    right_hug: RightHugMode = RightHugMode()
-    high_fly: HighFlyMode = HighFlyMode()
-    aggressive: AggressiveMode = AggressiveMode()
+# one section per registered mode (the paper's six, known when this module loads; plug-ins as extras)
+ModesConfig = create_model(
+    "ModesConfig",
+    __base__=ModesConfigBase,
+    **{m.key: (type(m).Params, Field(default_factory=type(m).Params)) for m in MODES},
+)
 
 
 class PlanningConfig(BaseModel):
@@ -222,6 +210,9 @@ class CameraConfig(BaseModel):
         description="hide candidates behind nearer surfaces on the selector's image (one depth render per query; "
         "the console's live stream draws them unhidden)",
     )
+    max_age_s: float = Field(
+        1.0, gt=0, description="a streamed frame older than this is stale: the selector is not asked on it"
+    )
 
 
 class OfflineSelectorConfig(BaseModel):
@@ -272,6 +263,39 @@ class RecordConfig(BaseModel):
     jpeg_quality: int = Field(80, ge=10, le=100, description="query overlays encoded for the record")
 
 
+class SafetyConfig(BaseModel):
+    """The safety layer every vehicle is wrapped in (vehicle/safety.py)."""
+
+    odometry_max_age_s: float = Field(0.3, gt=0, description="odometry older than this: hold")
+    link_timeout_s: float = Field(1.0, gt=0, description="nothing heard from the vehicle this long: the link is lost")
+    link_lost_land_s: float = Field(
+        5.0, ge=0, description="after the link is lost: hold this long, then land and end the flight"
+    )
+    resume_after_s: float = Field(1.0, ge=0, description="a safety hold ends once its cause has been gone this long")
+    ceiling_m: float | None = Field(
+        None, description="highest altitude (world z) the drone may fly; None: the map's top less the margin"
+    )
+    geofence_margin_m: float = Field(0.3, ge=0, description="the fence keeps this far inside the map's bounds")
+    geofence_lookahead_s: float = Field(
+        0.5, gt=0, description="a velocity that would cross the fence within this time is refused (its outward part)"
+    )
+
+
+class MavlinkConfig(BaseModel):
+    """The MAVLink vehicle (PX4 offboard, ArduPilot guided) as a companion computer talks to it."""
+
+    setpoint_hz: float = Field(30.0, ge=20, le=100, description="velocity setpoints streamed this often")
+    command_max_age_s: float = Field(
+        0.5, gt=0, description="a loop command older than this is replaced by zero velocity (the loop stalled)"
+    )
+    connect_timeout_s: float = Field(20.0, gt=0, description="wait this long for a heartbeat and odometry")
+    ack_timeout_s: float = Field(1.0, gt=0, description="per attempt; a command is sent up to three times")
+    source_system: int = Field(1, ge=1, le=255, description="our MAVLink system id (the companion shares the drone's)")
+    source_component: int = Field(191, ge=1, le=255, description="MAV_COMP_ID_ONBOARD_COMPUTER")
+    takeoff_speed_mps: float = Field(0.6, gt=0, le=3, description="climb rate of `--takeoff`")
+    takeoff_timeout_s: float = Field(30.0, gt=0)
+
+
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="VLMPPI_", env_nested_delimiter="__", extra="forbid")
 
@@ -280,12 +304,14 @@ class Settings(BaseSettings):
     vehicle: VehicleConfig = VehicleConfig()
     world: WorldConfig = WorldConfig()
     planning: PlanningConfig = PlanningConfig()
-    modes: ModesConfig = ModesConfig()
+    modes: ModesConfig = Field(default_factory=ModesConfig)
     control: ControlConfig = ControlConfig()
     mission: MissionConfig = MissionConfig()
     camera: CameraConfig = CameraConfig()
     grounding: GroundingConfig = GroundingConfig()
     record: RecordConfig = RecordConfig()
+    safety: SafetyConfig = SafetyConfig()
+    mavlink: MavlinkConfig = MavlinkConfig()
 
     @classmethod
     def settings_customise_sources(
@@ -303,10 +329,6 @@ class Settings(BaseSettings):
         return tuple(sources)
 
 
-def load_settings(**overrides) -> Settings:
-    return Settings(**overrides)
-
-
 MACHINE_PATHS = frozenset({"world.cache_dir", "world.scenes_dir", "record.dir"})
 
 
@@ -315,18 +337,22 @@ def settings_yaml(settings: BaseModel, skip: frozenset[str] = frozenset(), prefi
     ``skip`` names dotted fields to leave out (paths that belong to one machine)."""
     lines = []
     pad = "  " * prefix.count(".")
-    for name, field in type(settings).model_fields.items():
+    fields = [(name, field.description) for name, field in type(settings).model_fields.items()]
+    fields += [(name, None) for name in settings.model_extra or {}]  # plug-in modes' sections
+    for name, description in fields:
         if prefix + name in skip:
             continue
         value = getattr(settings, name)
-        if field.description:
-            lines.append(f"{pad}# {field.description}")
+        if description:
+            lines.append(f"{pad}# {description}")
         if isinstance(value, BaseModel):
             lines.append(f"{pad}{name}:")
             lines.append(settings_yaml(value, skip, prefix + name + "."))
         else:
             if isinstance(value, Path):
                 value = str(value)
+            if isinstance(value, list):
+                value = [str(v) if isinstance(v, Path) else v for v in value]
             if isinstance(value, tuple):
                 value = list(value)
             dumped = yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from ..modes import BY_KEY, MODES
+from ..runtime.metrics import active_time, clearances, intra_mode_rmse, lateral_offsets, path_length
 from ..world.esdf import Esdf
 from ..world.scene import Scene
-from .metrics import active_time, clearances, intra_mode_rmse, lateral_offsets, path_length
 from .trials import Trial
 
 # the paper's own values (mean, std), labelled as the paper's wherever they are shown
@@ -148,14 +148,15 @@ def write_tracks(trials: list[Trial], folder: Path) -> None:
                 w.writerow([f"{v:.4f}" for v in row] + [mode])
 
 
-def read_track(path: Path) -> np.ndarray:
-    with path.open() as f:
-        rows = list(csv.DictReader(f))
-    return np.array([[float(r[k]) for k in ("t", "x", "y", "z", "vx", "vy", "vz", "yaw")] for r in rows])
-
-
 def _pm(a, b, d=2):
     return f"{a:.{d}f} ± {b:.{d}f}"
+
+
+def _paper_cells(values, n: int) -> str:
+    """The paper's columns of a row: (mean, std) pairs and a last RMSE; dashes for a mode the paper lacks."""
+    if values is None:
+        return " | ".join(["—"] * n)
+    return " | ".join([_pm(*v) for v in values[:-1]] + [f"{values[-1]:.3f}"])
 
 
 def modes_markdown(rows: list[dict]) -> str:
@@ -165,12 +166,12 @@ def modes_markdown(rows: list[dict]) -> str:
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        pl, sp, lat, rm = PAPER_TABLE_I[r["mode"]]
+        paper = PAPER_TABLE_I.get(r["mode"])  # a plug-in mode has none
         out.append(
             f"| {BY_KEY[r['mode']].name} | {r['reached']}/{r['trials']} "
             f"| {_pm(r['path_length_m'], r['path_length_m_std'])} | {_pm(r['avg_speed_mps'], r['avg_speed_mps_std'])} "
             f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} "
-            f"| {r['rmse_m']:.3f} | {_pm(*pl)} | {_pm(*sp)} | {_pm(*lat)} | {rm:.3f} |"
+            f"| {r['rmse_m']:.3f} | " + _paper_cells(paper, 4) + " |"
         )
     return "\n".join(out)
 
@@ -183,12 +184,15 @@ def language_markdown(rows: list[dict]) -> str:
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        t, pl, la, _, lo, rm = PAPER_TABLE_II[r["mode"]]
+        paper = PAPER_TABLE_II.get(r["mode"])
+        if paper is not None:
+            paper = paper[:3] + paper[4:]  # the table shows no paper safety column
         out.append(
             f"| {BY_KEY[r['mode']].name} | {100 * r['selected_intended']:.0f} % | {100 * r['collision_free']:.0f} % "
             f"| {_pm(r['active_time_s'], r['active_time_s_std'])} | {_pm(r['path_length_m'], r['path_length_m_std'])} "
             f"| {_pm(r['latency_s'], r['latency_s_std'])} | {_pm(r['p5_clearance_m'], r['p5_clearance_m_std'])} "
-            f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} | {r['rmse_m']:.3f} "
-            f"| {_pm(*t)} | {_pm(*pl)} | {_pm(*la)} | {_pm(*lo)} | {rm:.3f} |"
+            f"| {_pm(r['mean_lateral_offset_m'], r['mean_lateral_offset_m_std'])} | {r['rmse_m']:.3f} | "
+            + _paper_cells(paper, 5)
+            + " |"
         )
     return "\n".join(out)

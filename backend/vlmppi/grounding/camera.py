@@ -53,10 +53,6 @@ class PinholeCamera:
             near_m=c.near_m,
         )
 
-    @property
-    def fovy_deg(self) -> float:
-        return math.degrees(2.0 * math.atan(0.5 * self.height / self.fy))
-
 
 def to_camera(points_w: np.ndarray, R_WB: np.ndarray, t_WB: np.ndarray, cam: PinholeCamera) -> np.ndarray:
     """World points (M, 3) in the camera's optical frame: eq. 12 then eq. 13."""

@@ -6,15 +6,19 @@ from __future__ import annotations
 
 from ..modes import MODES
 
-ANSWER_SCHEMA = {
-    "type": "object",
-    "properties": {
-        "index": {"type": "integer", "minimum": 0, "maximum": len(MODES) - 1},
-        "reason": {"type": "string"},
-    },
-    "required": ["index", "reason"],
-    "additionalProperties": False,
-}
+
+def answer_schema() -> dict:
+    """The structured answer: an index among the registered modes and a reason."""
+    return {
+        "type": "object",
+        "properties": {
+            "index": {"type": "integer", "minimum": 0, "maximum": len(MODES) - 1},
+            "reason": {"type": "string"},
+        },
+        "required": ["index", "reason"],
+        "additionalProperties": False,
+    }
+
 
 HISTORY_SHOWN = 5  # earlier instructions quoted in the prompt, most recent last
 
@@ -59,6 +63,6 @@ def selection_prompt(
     lines += [
         "Which mode index best follows the current instruction? Choose only among the available modes"
         f" ({', '.join(str(i) for i in available)}). If the instruction is not about the flight path, {fallback}.",
-        'Answer with JSON only: {"index": <integer 0-5>, "reason": "<one short sentence>"}',
+        f'Answer with JSON only: {{"index": <integer 0-{len(MODES) - 1}>, "reason": "<one short sentence>"}}',
     ]
     return "\n".join(lines)

@@ -1,7 +1,7 @@
 """Flight records: every flight as one MCAP file, crash-safe, that opens in Foxglove with no setup.
 
 Foxglove's well-known schemas (protobuf, through foxglove-sdk) carry what Foxglove draws: the scene's
-obstacles and the six candidates (SceneUpdate), the drone's pose (FrameTransform), the FPV overlay and
+obstacles and every mode's candidate (SceneUpdate), the drone's pose (FrameTransform), the FPV overlay and
 the images sent to the selector (CompressedImage), events (Log). JSON channels with a JSON schema carry
 what the console replays and the plots read: telemetry, the plan, selector queries and answers,
 operator commands, the scene's geometry. Message log times are the flight's clock (sim time under
@@ -25,76 +25,52 @@ from datetime import datetime
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import ConvexHull
-from scipy.spatial.transform import Rotation
 
 from .. import __version__
+from ..messages import (
+    Decision,
+    Event,
+    FlightTelemetry,
+    GeomInfo,
+    OperatorCommand,
+    Plan,
+    SafetyEventOut,
+    SceneRecord,
+    SelectorQuery,
+    standalone_schema,
+)
 from ..modes import MODES
+from ..world.geometry import drawable, quat_xyzw, yaw_matrix
 
 log = logging.getLogger(__name__)
 
-TOPICS = {
-    "/scene/info": "json: the scene's geoms, mission and camera, once (what replay rebuilds the world from)",
-    "/scene": "foxglove.SceneUpdate: obstacles, start and goal, once",
-    "/telemetry": "json: pose, velocity, mode and its source, clearance, flight state, at the PID rate",
-    "/tf": "foxglove.FrameTransform: world -> drone at the PID rate; drone -> fpv once",
-    "/plan": "json: the six optimal trajectories, feasibility, the flown mode, at the planning rate",
-    "/candidates": "foxglove.SceneUpdate: the six candidates in their colours, the flown one thicker",
-    "/fpv/image": "foxglove.CompressedImage: the FPV overlay frames as rendered (JPEG)",
-    "/fpv/calibration": "foxglove.CameraCalibration: the FPV pinhole, once",
-    "/selector/query": "json: each query's prompt, instruction, menu and predicted state",
-    "/selector/image": "foxglove.CompressedImage: the image sent with each query (JPEG)",
-    "/selector/answer": "json: each answer: index, reason, latency, outcome",
-    "/operator/command": "json: every operator command and its result",
-    "/log": "foxglove.Log: mode switches, holds, commands, the outcome",
-}
-TELEMETRY_FIELDS = (
-    "t",
-    "flight_state",
-    "hold_reason",
-    "mode",
-    "mode_index",
-    "mode_source",
-    "position",
-    "velocity",
-    "yaw",
-    "speed_mps",
-    "altitude_m",
-    "clearance_m",
-    "instruction",
-    "planner_ms",
-    "selector",
-)
+
+def _geom_info(g) -> GeomInfo:
+    return GeomInfo(
+        type=int(g.type),
+        name=g.name,
+        size=np.round(g.size, 6).tolist(),
+        pos=np.round(g.pos, 6).tolist(),
+        mat=np.round(g.mat, 9).reshape(-1).tolist(),
+        vertices=None if g.vertices is None else np.round(g.vertices, 6).tolist(),
+    )
 
 
-def _json_schema(name: str, required: tuple[str, ...], props: dict | None = None) -> dict:
-    return {"title": name, "type": "object", "required": list(required), "properties": props or {}}
-
-
-def _geom_dict(g) -> dict:
-    return {
-        "type": int(g.type),
-        "name": g.name,
-        "size": np.round(g.size, 6).tolist(),
-        "pos": np.round(g.pos, 6).tolist(),
-        "mat": np.round(g.mat, 9).reshape(-1).tolist(),
-        "vertices": None if g.vertices is None else np.round(g.vertices, 6).tolist(),
-    }
-
-
-def scene_info(scene, camera_cfg: dict) -> dict:
+def scene_info(scene, camera_cfg: dict, t0_ns: int = 0) -> SceneRecord:
     m = scene.mission
     lo, hi = scene.bounds()
-    return {
-        "name": scene.name,
-        "path": str(scene.path),
-        "start": m.start.tolist(),
-        "goal": m.goal.tolist(),
-        "bounds": [np.asarray(lo).tolist(), np.asarray(hi).tolist()],
-        "notes": scene.notes,
-        "geoms": [_geom_dict(g) for g in scene.geoms],
-        "camera": camera_cfg,
-    }
+    return SceneRecord(
+        name=scene.name,
+        path=str(scene.path),
+        start=m.start.tolist(),
+        goal=m.goal.tolist(),
+        bounds=[np.asarray(lo).tolist(), np.asarray(hi).tolist()],
+        notes=scene.notes,
+        geoms=[_geom_info(g) for g in scene.geoms],
+        camera=camera_cfg,
+        t0_ns=t0_ns,
+        extent=[np.asarray(a).tolist() for a in scene.extent] if getattr(scene, "extent", None) else None,
+    )
 
 
 class _SinkErrors(logging.Filter):
@@ -166,25 +142,25 @@ class FlightRecorder:
                 compression=MCAPCompression.Zstd, chunk_size=1 << 20, compression_threads=0
             ),
         )
-        json_channel = lambda topic, title, req: foxglove.Channel(  # noqa: E731
+        json_channel = lambda topic, model: foxglove.Channel(  # noqa: E731
             topic,
             context=ctx,
             message_encoding="json",
             schema=foxglove.Schema(
-                name=title, encoding="jsonschema", data=json.dumps(_json_schema(title, req)).encode()
+                name=f"vlmppi.{model.__name__}",
+                encoding="jsonschema",
+                data=json.dumps(standalone_schema(model)).encode(),
             ),
         )
+        # the JSON channels carry messages.py's models; the others Foxglove's well-known schemas
         self._ch = {
-            "/scene/info": json_channel(
-                "/scene/info", "vlmppi.SceneInfo", ("name", "start", "goal", "geoms", "camera")
-            ),
-            "/telemetry": json_channel("/telemetry", "vlmppi.Telemetry", TELEMETRY_FIELDS),
-            "/plan": json_channel("/plan", "vlmppi.Plan", ("t", "modes", "feasible", "enabled", "selected", "points")),
-            "/selector/query": json_channel(
-                "/selector/query", "vlmppi.SelectorQuery", ("t_query", "instruction", "prompt")
-            ),
-            "/selector/answer": json_channel("/selector/answer", "vlmppi.SelectorAnswer", ("t_query", "outcome")),
-            "/operator/command": json_channel("/operator/command", "vlmppi.OperatorCommand", ("t", "command", "ok")),
+            "/scene/info": json_channel("/scene/info", SceneRecord),
+            "/telemetry": json_channel("/telemetry", FlightTelemetry),
+            "/plan": json_channel("/plan", Plan),
+            "/selector/query": json_channel("/selector/query", SelectorQuery),
+            "/selector/answer": json_channel("/selector/answer", Decision),
+            "/operator/command": json_channel("/operator/command", OperatorCommand),
+            "/safety": json_channel("/safety", SafetyEventOut),
             "/scene": fc.SceneUpdateChannel("/scene", context=ctx),
             "/candidates": fc.SceneUpdateChannel("/candidates", context=ctx),
             "/tf": fc.FrameTransformChannel("/tf", context=ctx),
@@ -243,43 +219,29 @@ class FlightRecorder:
     def _write_scene(self, scene, camera_cfg: dict) -> None:
         from foxglove import messages as fm
 
-        info = scene_info(scene, camera_cfg)
-        info["t0_ns"] = self._t0_ns
-        self._log("/scene/info", info, 0.0)
+        self._log("/scene/info", scene_info(scene, camera_cfg, self._t0_ns).model_dump_json(), 0.0)
         cubes, spheres, cylinders, triangles = [], [], [], []
         grey = fm.Color(r=0.69, g=0.65, b=0.59, a=1.0)
         for g in scene.geoms:
-            q = Rotation.from_matrix(g.mat).as_quat()
+            d = drawable(g)
+            x, y, z, w = d.xyzw
             pose = fm.Pose(
-                position=fm.Vector3(x=float(g.pos[0]), y=float(g.pos[1]), z=float(g.pos[2])),
-                orientation=fm.Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3])),
+                position=fm.Vector3(x=float(d.pos[0]), y=float(d.pos[1]), z=float(d.pos[2])),
+                orientation=fm.Quaternion(x=x, y=y, z=z, w=w),
             )
-            s = np.asarray(g.size, dtype=float)
-            kind = _GEOM_NAMES.get(int(g.type))
-            ceiling = kind == "box" and s[2] < 0.06 and g.pos[2] > 2.0
-            colour = fm.Color(r=0.69, g=0.65, b=0.59, a=0.25) if ceiling else grey
-            if kind == "box":
-                cubes.append(
-                    fm.CubePrimitive(pose=pose, size=fm.Vector3(x=2 * s[0], y=2 * s[1], z=2 * s[2]), color=colour)
-                )
-            elif kind in ("sphere", "ellipsoid"):
-                d = 2 * s if kind == "ellipsoid" else np.full(3, 2 * s[0])
-                spheres.append(fm.SpherePrimitive(pose=pose, size=fm.Vector3(x=d[0], y=d[1], z=d[2]), color=grey))
-            elif kind in ("cylinder", "capsule"):
-                h = 2 * s[1] + (2 * s[0] if kind == "capsule" else 0.0)
-                cylinders.append(
-                    fm.CylinderPrimitive(pose=pose, size=fm.Vector3(x=2 * s[0], y=2 * s[0], z=h), color=grey)
-                )
-            elif kind == "plane":  # the floor: a thin slab (a plane of size 0 is infinite; draw 20 m)
-                w, d = (2 * s[0] if s[0] > 0 else 20.0), (2 * s[1] if s[1] > 0 else 20.0)
-                cubes.append(
-                    fm.CubePrimitive(
-                        pose=pose, size=fm.Vector3(x=w, y=d, z=0.01), color=fm.Color(r=0.5, g=0.5, b=0.5, a=0.6)
-                    )
-                )
-            elif kind == "mesh" and g.vertices is not None:
-                v = np.asarray(g.vertices) @ np.asarray(g.mat).T + g.pos
-                tri = v[ConvexHull(v).simplices].reshape(-1, 3)
+            ex, ey, ez = map(float, d.extents)
+            size = fm.Vector3(x=ex, y=ey, z=ez if d.kind != "plane" else 0.01)  # the floor: a thin slab
+            if d.kind == "box":
+                colour = fm.Color(r=0.69, g=0.65, b=0.59, a=0.25) if d.is_ceiling else grey
+                cubes.append(fm.CubePrimitive(pose=pose, size=size, color=colour))
+            elif d.kind in ("sphere", "ellipsoid"):
+                spheres.append(fm.SpherePrimitive(pose=pose, size=size, color=grey))
+            elif d.kind in ("cylinder", "capsule"):
+                cylinders.append(fm.CylinderPrimitive(pose=pose, size=size, color=grey))
+            elif d.kind == "plane":
+                cubes.append(fm.CubePrimitive(pose=pose, size=size, color=fm.Color(r=0.5, g=0.5, b=0.5, a=0.6)))
+            elif d.kind == "mesh" and d.mesh_vertices is not None:
+                tri = d.hull_vertices[d.hull_faces].reshape(-1, 3)
                 triangles.append(
                     fm.TriangleListPrimitive(points=[fm.Point3(x=a, y=b, z=c) for a, b, c in tri.tolist()], color=grey)
                 )
@@ -310,7 +272,7 @@ class FlightRecorder:
         from ..grounding.camera import rotation_camera_from_body
 
         cam = camera_cfg
-        q = Rotation.from_matrix(rotation_camera_from_body(cam["pitch_deg"]).T).as_quat()  # the optical frame
+        q = quat_xyzw(rotation_camera_from_body(cam["pitch_deg"]).T)  # the optical frame
         t = cam["t_bc_m"]
         self._log(
             "/tf",
@@ -341,12 +303,12 @@ class FlightRecorder:
         )
 
     @_safe
-    def telemetry(self, tel: dict) -> None:
+    def telemetry(self, tel: FlightTelemetry) -> None:
         from foxglove import messages as fm
 
-        t = tel["t"]
-        self._log("/telemetry", tel, t)
-        p, yaw = tel["position"], tel["yaw"]
+        t = tel.t
+        self._log("/telemetry", tel.model_dump_json(), t)
+        p, yaw = tel.position, tel.yaw
         self._log(
             "/tf",
             fm.FrameTransform(
@@ -354,17 +316,17 @@ class FlightRecorder:
                 parent_frame_id="world",
                 child_frame_id="drone",
                 translation=fm.Vector3(x=p[0], y=p[1], z=p[2]),
-                rotation=fm.Quaternion(x=0.0, y=0.0, z=float(np.sin(yaw / 2)), w=float(np.cos(yaw / 2))),
+                rotation=fm.Quaternion(**dict(zip("xyzw", quat_xyzw(yaw_matrix(yaw))))),
             ),
             t,
         )
-        mode = (tel["mode"], tel["mode_source"], tel["flight_state"])
+        mode = (tel.mode, tel.mode_source, tel.flight_state)
         if mode != self._last_mode:
             if self._last_mode is None or mode[:2] != self._last_mode[:2]:
-                self._event(t, f"mode {tel['mode']} ({tel['mode_source']})")
+                self._event(t, f"mode {tel.mode} ({tel.mode_source})")
             if self._last_mode is not None and mode[2] != self._last_mode[2]:
-                extra = f": {tel['hold_reason']}" if tel["flight_state"] == "holding" and tel["hold_reason"] else ""
-                self._event(t, f"flight state {tel['flight_state']}{extra}")
+                extra = f": {tel.hold_reason}" if tel.flight_state == "holding" and tel.hold_reason else ""
+                self._event(t, f"flight state {tel.flight_state}{extra}")
             self._last_mode = mode
 
     @_safe
@@ -372,20 +334,17 @@ class FlightRecorder:
         from foxglove import messages as fm
 
         pts = np.round(plan.states[:, :, 0:3], 3)
-        self._log(
-            "/plan",
-            {
-                "t": round(float(t), 4),
-                "modes": list(plan.modes),
-                "feasible": [bool(x) for x in plan.feasible],
-                "enabled": [bool(x) for x in enabled],
-                "min_gap": np.round(plan.min_gap, 3).tolist(),
-                "selected": int(selected),
-                "compute_ms": round(float(plan.compute_ms), 3),
-                "points": pts.tolist(),
-            },
-            t,
+        message = Plan.model_construct(  # built from trusted values at 20 Hz: not validated again
+            t=round(float(t), 4),
+            modes=[int(k) for k in plan.modes],
+            feasible=[bool(x) for x in plan.feasible],
+            enabled=[bool(x) for x in enabled],
+            min_gap=np.round(plan.min_gap, 3).tolist(),
+            selected=int(selected),
+            compute_ms=round(float(plan.compute_ms), 3),
+            points=pts.tolist(),
         )
+        self._log("/plan", message.model_dump_json(warnings=False), t)
         lines = []
         for row, k in enumerate(plan.modes):
             ok = bool(plan.feasible[row]) and enabled[k]
@@ -415,8 +374,16 @@ class FlightRecorder:
         )
 
     @_safe
-    def query(self, decision, frame) -> None:
-        """A query as it is sent: the prompt, the menu, the image (when one was drawn)."""
+    def safety(self, event) -> None:
+        """One safety action (vehicle/safety.py SafetyEvent): its own channel and the event log."""
+        d = event.as_dict()
+        self._log("/safety", SafetyEventOut.model_validate(d).model_dump_json(), d["t"])
+        self._event(d["t"], f"safety {d['action']} ({d['cause']}): {d['reason']}", warn=d["action"] != "resume")
+
+    @_safe
+    def query(self, decision, frame, extra: dict | None = None) -> None:
+        """A query as it is sent: the prompt, the menu, the image (when one was drawn); ``extra``: where the
+        image came from (a streamed camera and the frame's age)."""
         from foxglove import messages as fm
 
         t = decision.t_query
@@ -427,20 +394,19 @@ class FlightRecorder:
                 from ..grounding.overlay import encode_jpeg
 
                 jpeg = encode_jpeg(frame.overlay, self._jpeg_quality)
-        self._log(
-            "/selector/query",
-            {
-                "t_query": t,
-                "instruction": decision.instruction,
-                "selector": decision.selector,
-                "prompt": frame.prompt if frame is not None else "",
-                "available": decision.available,
-                "predicted_state": decision.predicted_state,
-                "image_sent": frame is not None and frame.jpeg is not None,
-                "image_bytes": len(jpeg) if jpeg else 0,
-            },
-            t,
+        query = SelectorQuery(
+            t_query=t,
+            instruction=decision.instruction,
+            selector=decision.selector,
+            prompt=frame.prompt if frame is not None else "",
+            available=decision.available,
+            predicted_state=decision.predicted_state,
+            image_sent=frame is not None and frame.jpeg is not None,
+            image_bytes=len(jpeg) if jpeg else 0,
+            camera=(extra or {}).get("camera"),
+            frame_age_s=(extra or {}).get("frame_age_s"),
         )
+        self._log("/selector/query", query.model_dump_json(), t)
         if jpeg:
             self._log(
                 "/selector/image",
@@ -451,17 +417,14 @@ class FlightRecorder:
     @_safe
     def answer(self, decision, t: float | None = None) -> None:
         t = decision.t_applied if decision.t_applied is not None else (t if t is not None else decision.t_query)
-        self._log("/selector/answer", decision.as_dict(), t)
+        self._log("/selector/answer", decision.model_dump_json(), t)
         what = decision.key if decision.outcome == "ok" else decision.reason
         self._event(t, f"selector {decision.outcome}: {what}", warn=decision.outcome != "ok")
 
     @_safe
     def command(self, t: float, command: str, args: dict, ok: bool, message: str) -> None:
-        self._log(
-            "/operator/command",
-            {"t": round(float(t), 4), "command": command, "args": args, "ok": bool(ok), "message": message},
-            t,
-        )
+        cmd = OperatorCommand(t=round(float(t), 4), command=command, args=args, ok=bool(ok), message=message)
+        self._log("/operator/command", cmd.model_dump_json(), t)
         self._event(
             t,
             f"operator {command} {json.dumps(args) if args else ''}".strip() + ("" if ok else f": {message}"),
@@ -471,8 +434,9 @@ class FlightRecorder:
     def _event(self, t: float, text: str, warn: bool = False) -> None:
         from foxglove import messages as fm
 
-        level = fm.LogLevel.Warning if warn else fm.LogLevel.Info
-        self._log("/log", fm.Log(timestamp=self._stamp(t), level=level, message=text, name="vlmppi"), t)
+        event = Event(t=t, level="warning" if warn else "info", text=text)
+        level = fm.LogLevel.Warning if event.level == "warning" else fm.LogLevel.Info
+        self._log("/log", fm.Log(timestamp=self._stamp(t), level=level, message=event.text, name="vlmppi"), t)
 
     def close(self, outcome: dict | None = None, t: float | None = None) -> None:
         """Write the outcome (when the flight has one) and the file's summary; idempotent."""
@@ -489,9 +453,6 @@ class FlightRecorder:
             except Exception as e:
                 self._die(f"closing {self.path} failed ({type(e).__name__}: {e})")
             self.dead = True
-
-
-_GEOM_NAMES = {0: "plane", 2: "sphere", 3: "capsule", 4: "ellipsoid", 5: "cylinder", 6: "box", 7: "mesh"}
 
 
 def _pose(p):

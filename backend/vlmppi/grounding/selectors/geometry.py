@@ -88,19 +88,19 @@ class SceneObject:
 
 
 def scene_objects(scene) -> tuple[SceneObject, ...]:
-    """Every named, finite static geom of the scene as a SceneObject."""
-    import mujoco
-
-    from ...world.scene import _geom_half_extent
+    """Every named, finite static geom of the loaded scene (bundled, generated or any MJCF) as a
+    SceneObject; a map from a scan has no geoms and so no objects (the words alone decide)."""
+    from ...world.geometry import drawable
 
     out = []
-    for g in scene.geoms:
-        if not g.name or g.type == mujoco.mjtGeom.mjGEOM_PLANE:
+    for g in getattr(scene, "geoms", ()):
+        if not g.name:
             continue
         words = [w for w in re.split(r"[^a-z]+", re.sub(r"([a-z])([A-Z])", r"\1 \2", g.name).lower()) if len(w) > 1]
-        if not words:
+        d = drawable(g)
+        if not words or d.kind == "plane":
             continue
-        ext = _geom_half_extent(g)
+        ext = d.half_extent_world
         out.append(SceneObject(g.name, frozenset(singular(w) for w in words), g.pos - ext, g.pos + ext))
     return tuple(out)
 

@@ -190,9 +190,13 @@ COLOUR_SYNONYMS = {
     "red": ("red", "orange", "scarlet"),
 }
 CANDIDATE_NOUN = r"(?:one|line|path|route|trajectory|candidate|option|curve|track|mode|choice)"
-NUMBER_WORDS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5}
+NUMBER_WORDS = {
+    w: i for i, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine"))
+}
 INDEX = re.compile(
-    r"\b(?:mode|option|number|candidate|path|line|trajectory|choice|route|no|#)\s*#?\s*([0-5]|zero|one|two|three|four|five)\b"
+    r"\b(?:mode|option|number|candidate|path|line|trajectory|choice|route|no|#)\s*#?\s*([0-9]|"
+    + "|".join(NUMBER_WORDS)
+    + r")\b"
 )
 CONTRACTIONS = [
     (r"\bwon't\b", "will not"), (r"\bcan't\b", "cannot"), (r"\bcannot\b", "can not"), (r"n't\b", " not"),

@@ -4,7 +4,9 @@ It reads the instruction (``reading.py``: cues per aspect with negation, typos c
 outright, objects the route is placed against), compares it with each mode's reference phrasings by
 sentence embedding, and then checks the candidates' geometry: among what is feasible now it takes the
 candidate that actually does what the words ask. Every per-mode fact it uses comes from the mode
-catalog (``Mode.selector_phrases``, ``Mode.selector_hints``, name, colour, index); the rest is generic.
+catalog (``Mode.phrases``, ``Mode.selector_hints``, name, colour, description, index); the rest is
+generic, so a plug-in mode is read like the paper's six: without phrases its description stands in,
+without hints they are read from its description and phrases (``mode_hints``).
 
 The decision, in order (README "Offline selector"):
 1. a mode named outright (its name, its colour with "line/path/one", "mode 3") is taken; a negated
@@ -32,7 +34,7 @@ from ...config import OfflineSelectorConfig
 from ...modes import MODES
 from . import geometry
 from .base import Candidates, Choice, SelectorError
-from .lexicon import ROUTE_ASPECTS
+from .lexicon import ASPECTS, ROUTE_ASPECTS
 from .reading import Reading, read
 
 CUE_MIN = 0.3  # hint . evidence above this: the words ask for that mode
@@ -59,6 +61,31 @@ NONE_PHRASES = (
 )
 
 
+def mode_phrases(mode) -> tuple[str, ...]:
+    """The phrasings the embedding compares with: the mode's own, or its prompt line."""
+    return tuple(mode.phrases) or (mode.description,)
+
+
+def mode_hints(mode) -> dict[str, float]:
+    """The aspects a mode serves: its ``selector_hints``, or, when it gives none, what its description and
+    phrases ask for, read as an instruction would be (each aspect's evidence over the largest, so the
+    strongest is weight 1). A hint on an aspect the reading does not know is a ModeError."""
+    from ...modes import ModeError
+
+    if mode.selector_hints is not None:
+        hints = dict(mode.selector_hints)
+        unknown = sorted(set(hints) - set(ASPECTS))
+        if unknown:
+            raise ModeError(f"mode {mode.key}: selector_hints {unknown} are not among {', '.join(ASPECTS)}")
+        return hints
+    ev = dict.fromkeys(ASPECTS, 0.0)
+    for text in (mode.description, *mode.phrases):
+        for a, v in read(text, ()).evidence().items():
+            ev[a] += v
+    top = max(abs(v) for v in ev.values())
+    return {a: round(v / top, 2) for a, v in ev.items() if top > 0 and abs(v) >= 0.25 * top}
+
+
 @dataclass
 class Intent:
     """What the words ask: a mode index or None (fits none), how that was read, and the modes that tied."""
@@ -80,8 +107,8 @@ class OfflineSelector:
         self.cfg = cfg
         self.modes = tuple(modes)
         self.encoder = encoder or default_encoder()
-        self.hints = [dict(m.selector_hints) for m in self.modes]
-        phrases = [(m.index, p) for m in self.modes for p in m.selector_phrases]
+        self.hints = [mode_hints(m) for m in self.modes]
+        phrases = [(i, p) for i, m in enumerate(self.modes) for p in mode_phrases(m)]
         self._owner = np.array([i for i, _ in phrases])
         self._protos = self.encoder.encode([p for _, p in phrases]).numpy()
         self._none = self.encoder.encode(list(NONE_PHRASES)).numpy()
@@ -93,7 +120,7 @@ class OfflineSelector:
         e = self.encoder.encode([r.clean]).numpy()[0]
         sims = self._protos @ e
         sem = np.array(
-            [sims[self._owner == m.index].max() if (self._owner == m.index).any() else -1.0 for m in self.modes]
+            [sims[self._owner == i].max() if (self._owner == i).any() else -1.0 for i in range(len(self.modes))]
         )
         none_sim = float((self._none @ e).max())
         ev = r.evidence()

@@ -240,23 +240,26 @@ def _read_names(r: Reading, modes, c: _Clause) -> None:
     """Modes named outright: by name ("high fly mode"), colour ("the cyan line") or index ("option 3")."""
     clause, offset = c.text, c.offset
     found = []
-    for m in modes:
+    own_colours = {m.colour_name for m in modes}
+    for index, m in enumerate(modes):
         words = m.name.lower().replace("centre", "center").split()
         pattern = r"\b" + r" ?".join(words).replace("center", "cent(?:er|re)") + r"\b"
         if len(words) == 1:  # a one-word name is an ordinary word too ("shortest flight time"): it names the
             # mode only before a noun for an option, or alone
             pattern = r"(?:^ *(?:the |use |take |go |fly |be )?)" + pattern + r"(?= " + CANDIDATE_NOUN + r"\b| *$)|"
             pattern += r"\b" + words[0] + r"(?= " + CANDIDATE_NOUN + r"\b)"
-        found += [(x.start(), x.end(), m.index) for x in re.finditer(pattern, clause)]
-        for syn in sorted(COLOUR_SYNONYMS.get(m.colour_name, (m.colour_name,)), key=len, reverse=True):
+        found += [(x.start(), x.end(), index) for x in re.finditer(pattern, clause)]
+        # a synonym that is another mode's own colour word names that mode only (a plug-in's "orange")
+        synonyms = {m.colour_name, *(w for w in COLOUR_SYNONYMS.get(m.colour_name, ()) if w not in own_colours)}
+        for syn in sorted(synonyms, key=len, reverse=True):
             colour = r"\b" + syn + r"\b(?= " + CANDIDATE_NOUN + r"\b| *$)"
-            found += [(x.start(), x.end(), m.index) for x in re.finditer(colour, clause)]
+            found += [(x.start(), x.end(), index) for x in re.finditer(colour, clause)]
     for x in INDEX.finditer(clause):
         i = NUMBER_WORDS.get(x.group(1), None)
         i = int(x.group(1)) if i is None else i
         if i < len(modes):
             found.append((x.start(), x.end(), i))
-    if re.fullmatch(r" *[0-5] *", clause):
+    if re.fullmatch(r" *[0-9] *", clause):
         found.append((0, len(clause), int(clause.strip())))
     for s, e, i in sorted(found, key=lambda f: (f[0], -(f[1] - f[0]))):
         if not c.claim(s, e):
