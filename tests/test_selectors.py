@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from conftest import ROOT
 from fake_vlm import FakeVlm, gemini_image_and_prompt, openai_image_and_prompt
 from vlmppi.config import GeminiSelectorConfig, OfflineSelectorConfig, OpenAISelectorConfig
 from vlmppi.grounding.selectors import SelectorError, parse_choice
@@ -210,6 +211,71 @@ def test_offline_object_relations_use_the_scene(offline):
     far = ("table", [6.0, -0.5, 0.0], [7.0, 0.5, 0.75])
     c = offline.select(None, "fly over the table", with_objects(fake_candidates(), far), "")
     assert c.key == "high_fly" and "does not reach the table" in c.reason
+
+
+PLUGIN = ROOT / "examples" / "custom_mode.py"
+
+
+def seven_candidates(low_z=0.6, **kw):
+    """fake_candidates plus a seventh (low_fly's row) that flies at ``low_z``."""
+    c = fake_candidates(**kw)
+    s = np.concatenate([c.states, c.states[:1]], axis=0)
+    s[6, :, 2] = low_z
+    return Candidates(s, np.append(c.feasible, True), np.append(c.min_gap, 0.3), c.mission_start, c.n_lat, c.n_long)
+
+
+def test_offline_reads_a_plugin_mode_from_its_own_file(offline):
+    """examples/custom_mode.py (low_fly) gives phrases but no hints: the selector reads them from its
+    description and phrases (height -1), and then understands unseen words for it, its name, its colour
+    (orange, which the paper's six would read as red), its index, and checks the geometry (the lowest)."""
+    from vlmppi.grounding.selectors.offline import OfflineSelector, mode_hints
+    from vlmppi.modes import MODES, registered
+
+    with registered(PLUGIN):
+        low = MODES.by_key["low_fly"]
+        assert low.selector_hints is None and mode_hints(low) == {"height": -1.0}
+        sel = OfflineSelector(OfflineSelectorConfig(), encoder=offline.encoder)
+        for text in ("skim just above the floor", "get down low under the clutter", "take the low fly route",
+                     "the orange line", "option 6", "descend and stay near the ground"):  # fmt: skip
+            assert MODES[sel.intended_mode(text)[0]].key == "low_fly", text
+        for text, key in (("the red line", "aggressive"), ("fly high over everything", "high_fly"),
+                          ("keep to the left", "left_hug")):  # fmt: skip
+            assert MODES[sel.intended_mode(text)[0]].key == key, text
+        c = sel.select(None, "stay low", seven_candidates(), "")
+        assert c.key == "low_fly" and c.index == 6
+        # its own candidate does not fly low now (1.0 m, like the others, while shortest is at 0.5 m): the
+        # feasible one that does it most
+        cand = seven_candidates(low_z=1.0)
+        cand.states[0, :, 2] = 0.5
+        c = sel.select(None, "stay low", cand, "")
+        assert c.key == "shortest" and "low_fly falls short on height" in c.reason
+    assert "low_fly" not in MODES.by_key
+
+
+def test_a_plugin_with_only_a_prompt_line_is_read_from_it(offline, tmp_path):
+    """No phrases, no hints: the description is the phrase and says which aspect it serves."""
+    from vlmppi.grounding.selectors.offline import OfflineSelector, mode_hints
+    from vlmppi.modes import MODES, registered
+
+    src = PLUGIN.read_text().replace('    phrases = ("fly low near the floor", "stay low", "keep close to the ground", '
+                                     '"go down and fly low")\n', "")  # fmt: skip
+    assert "phrases =" not in src
+    path = tmp_path / "bare_low.py"
+    path.write_text(src)
+    with registered(path):
+        low = MODES.by_key["low_fly"]
+        assert low.phrases == () and mode_hints(low) == {"height": -1.0}
+        sel = OfflineSelector(OfflineSelectorConfig(), encoder=offline.encoder)
+        assert MODES[sel.intended_mode("hug the floor, stay beneath the obstacles")[0]].key == "low_fly"
+
+
+def test_a_hint_on_an_unknown_aspect_is_refused(offline):
+    from vlmppi.grounding.selectors.offline import OfflineSelector
+    from vlmppi.modes import ModeError
+
+    odd = type("Odd", (type(MODES[0]),), {"selector_hints": (("colourfulness", 1.0),)})()
+    with pytest.raises(ModeError, match="colourfulness"):
+        OfflineSelector(OfflineSelectorConfig(), encoder=offline.encoder, modes=[*MODES, odd])
 
 
 JPEG = None
