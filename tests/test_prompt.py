@@ -8,7 +8,7 @@ from vlmppi.modes import MODES
 
 
 def test_the_prompt_maps_index_colour_and_description():
-    p = selection_prompt("now hug the right wall", [0, 1, 3, 5], [(0.0, "fly efficiently")], flown=0)
+    p = selection_prompt("now hug the right wall", [0, 1, 3, 5], history=[(0.0, "fly efficiently")], flown=0)
     for m in MODES:
         line = f"{m.index}: {m.name}, {m.colour_name} line - {m.description}"
         assert line + (" [not available now]" if m.index in (2, 4) else "") in p.splitlines()
@@ -20,7 +20,7 @@ def test_the_prompt_maps_index_colour_and_description():
 
 def test_the_history_is_the_last_few_and_the_first_query_has_none():
     history = [(float(i), f"instruction {i}") for i in range(9)]
-    p = selection_prompt("latest", [0], history, flown=None)
+    p = selection_prompt("latest", [0], history=history, flown=None)
     assert '"instruction 8"' in p and f'"instruction {8 - HISTORY_SHOWN}"' not in p
     assert "Earlier" not in selection_prompt("first", [0, 1])
     assert "choose 0 (Shortest)" in selection_prompt("first", [0, 1])  # nothing flown yet: the default

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from vlmppi.grounding.legibility import turning
-from vlmppi.planning.smoothing import control_smoother
+from vlmppi.planning.smoothing import control_smoother, smooth_nominal
 
 
 def test_a_local_linear_fit_keeps_lines_and_removes_alternating_noise():
@@ -17,6 +17,37 @@ def test_a_local_linear_fit_keeps_lines_and_removes_alternating_noise():
     # inside, a 9-point mean of +-1 leaves 1/9; at the one-sided ends the fit leaves more, still < 1/2
     assert np.abs(S @ zigzag)[4:-4].max() == pytest.approx(1 / 9, abs=1e-9)
     assert np.abs(S @ zigzag).max() < 0.5
+
+
+def test_the_default_fit_near_the_start_pinned():
+    """Window 9, order 1 (the defaults), at the one-sided start. Row 0 fits a line to steps 0..4 and reads it
+    at 0: x = 0..4, mean 2, Sxx = 10, w_i = 1/5 - 2 (x_i - 2) / 10 = [0.6, 0.4, 0.2, 0, -0.2]. Row 1: x = -1..4
+    (the window reaches 4 steps on), mean 1.5, Sxx = 17.5, w_i = 1/6 - 1.5 (x_i - 1.5) / 17.5
+    = [80, 62, 44, 26, 8, -10] / 210. Row 2: x = -2..4, mean 1, Sxx = 28,
+    w_i = 1/7 - (x_i - 1) / 28 = [7, 6, 5, 4, 3, 2, 1] / 28. Row 16 (inside): the plain 9-step mean."""
+    S = control_smoother(32, 9, 1)
+    assert S[0, :6] == pytest.approx([0.6, 0.4, 0.2, 0.0, -0.2, 0.0], abs=1e-12)
+    assert S[1, :7] == pytest.approx(np.array([80, 62, 44, 26, 8, -10, 0]) / 210, abs=1e-12)
+    assert S[2, :8] == pytest.approx(np.array([7, 6, 5, 4, 3, 2, 1, 0]) / 28, abs=1e-12)
+    assert S[16, 12:21] == pytest.approx(np.full(9, 1 / 9), abs=1e-12) and S[16, :12].sum() == 0
+    assert S[31, 27:] == pytest.approx([-0.2, 0.0, 0.2, 0.4, 0.6], abs=1e-12)  # the mirror of row 0
+
+
+def test_smooth_nominal_smooths_the_sequence_flown_and_keeps_the_bias():
+    """H = 5, window 3, order 1: the ends fit a line through two points (themselves), inside a 3-step mean.
+    U + bias = [0, 3, 0, 3, 0] -> [0, (0+3+0)/3, (3+0+3)/3, 1, 0] = [0, 1, 2, 1, 0]; minus the bias of 1:
+    U' = [-1, 0, 1, 0, -1]. Every mode row and control channel alike (shape (4, K, H))."""
+    import torch
+
+    S_T = torch.tensor(control_smoother(5, 3, 1).T, dtype=torch.float32)
+    U = torch.tensor([-1.0, 2.0, -1.0, 2.0, -1.0]).expand(4, 2, 5).clone()
+    bias = torch.ones(4, 2, 5)
+    out = smooth_nominal(U, bias, S_T)
+    assert out.shape == (4, 2, 5)
+    assert out[3, 1].tolist() == pytest.approx([-1.0, 0.0, 1.0, 0.0, -1.0], abs=1e-6)
+    # a bias that is itself smooth (a line) is kept exactly: U = 0 stays 0
+    ramp = torch.linspace(0.0, 2.0, 5).expand(4, 2, 5).clone()
+    assert smooth_nominal(torch.zeros(4, 2, 5), ramp, S_T).abs().max() < 1e-6
 
 
 def test_window_one_or_zero_is_the_identity():

@@ -210,7 +210,7 @@ def build_dataset(
                         "style": it.style,
                         "available": available,
                         "flown": flown,
-                        "prompt": selection_prompt(it.text, available, None, flown),
+                        "prompt": selection_prompt(it.text, available, flown=flown),
                     }
                 )
     with (out / "manifest.jsonl").open("w") as f:

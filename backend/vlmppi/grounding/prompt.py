@@ -26,11 +26,14 @@ HISTORY_SHOWN = 5  # earlier instructions quoted in the prompt, most recent last
 def selection_prompt(
     instruction: str,
     available: list[int],
+    *,
     history: list[tuple[float, str]] | None = None,
     flown: int | None = None,
+    notes: dict[int, str] | None = None,
 ) -> str:
     """The prompt for one query. ``history`` = earlier instructions [(t_s, text)] oldest first (the
-    current one excluded); ``flown`` = the index of the mode being flown now."""
+    current one excluded); ``flown`` = the index of the mode being flown now; ``notes`` = what the menu
+    says of a mode besides its line (a fallback route)."""
     lines = [
         "You are choosing the flight path of a small indoor drone.",
         "The image is the drone's forward camera view. Each navigation mode's candidate path is drawn on it as a"
@@ -53,6 +56,8 @@ def selection_prompt(
     ]
     for m in MODES:
         note = "" if m.index in available else " [not available now]"
+        if notes and m.index in notes:
+            note += f" ({notes[m.index]})"
         lines.append(f"{m.index}: {m.name}, {m.colour_name} line - {m.description}{note}")
     lines.append("")
     if flown is not None:

@@ -134,7 +134,13 @@ class GroundingScheduler:
             instruction = self.instruction
             self._instruction_changed = False
         available = candidates.available
-        prompt = selection_prompt(instruction, available, self.instruction_history(instruction), current_mode)
+        prompt = selection_prompt(
+            instruction,
+            available,
+            history=self.instruction_history(instruction),
+            flown=current_mode,
+            notes=getattr(candidates, "notes", None),
+        )
         overlay = jpeg = None
         if image is not None:
             cand = {k: candidates.states[k, :, 0:3] for k in range(len(candidates.states))}

@@ -15,6 +15,7 @@ MPPI controller smooths its control sequence the same way (Savitzky-Golay) after
 from __future__ import annotations
 
 import numpy as np
+import torch
 
 
 def control_smoother(horizon: int, window: int, order: int) -> np.ndarray:
@@ -32,3 +33,11 @@ def control_smoother(horizon: int, window: int, order: int) -> np.ndarray:
         A = np.vander(x, min(order, hi - lo - 1) + 1, increasing=True)
         S[t, lo:hi] = np.linalg.pinv(A)[0]  # the fitted polynomial's value at x = 0
     return S
+
+
+def smooth_nominal(U: torch.Tensor, bias: torch.Tensor, S_T: torch.Tensor) -> torch.Tensor:
+    """The one step after the eq. 3 update: the sequence flown, U + bias (4, K, H), smoothed along the
+    horizon by S (given transposed, (H, H)), and returned as what MPPI learns on top of the same bias:
+    U' = (U + bias) S^T - bias. The bias is not smoothed away, only the update's noise. Any planner
+    (the batched torch step, a fused kernel) applies exactly this after its update."""
+    return torch.sub(torch.matmul(U + bias, S_T), bias)
