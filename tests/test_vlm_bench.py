@@ -48,8 +48,10 @@ def test_the_dataset_holds_images_prompts_and_intended_indices(dataset):
             assert it["intended"] == it["flown"]  # fits no mode: keep the flown one, as the prompt says
         assert f'Current operator instruction: "{it["instruction"]}"' in it["prompt"]
         assert (dataset / it["candidates"]).is_file()
-    generated = next((dataset / "rooms").glob("*.xml")).read_text()
-    assert "<mujoco" in generated and re.search(r'name="(table|cabinet|crate|shelf|desk)_0"', generated)
+    from vlmppi.world.generate import generate_room
+
+    generated = next((dataset / "rooms").glob("*.xml"))
+    assert generated.read_text() == generate_room(0).xml  # the rooms of `vlmppi scenes generate`, seed 0
 
 
 def keyword_model(prompt: str) -> int:

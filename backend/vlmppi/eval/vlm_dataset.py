@@ -9,8 +9,9 @@ intended mode is available in that frame (and whose named object, if any, is in 
 fits no mode expects the flown mode (the prompt says: keep it). The manifest keeps the exact prompt and
 the candidates, so `vlmppi vlm-bench` can ask any selector the same question, the offline one included.
 
-Generated rooms: a walled room of random size with random furniture boxes near the axis (names such as
-"table", "cabinet", "crate", "shelf", so object phrases can refer to them), start and goal at either end.
+Generated rooms are those of ``vlmppi scenes generate`` (world/generate.py: walls, shelves, tables, partitions,
+clutter and obstacles on the axis, one in four turned by 90 degrees); their geoms' names ("table_top_7",
+"shelf_3") are what object phrases can refer to.
 """
 
 from __future__ import annotations
@@ -26,68 +27,20 @@ from ..modes import MODES
 from ..world.scene import Scene, load_scene
 from .instructions import load_instructions
 
-FURNITURE = (
-    ("table", 0.4, 0.75),
-    ("cabinet", 0.3, 1.1),
-    ("crate", 0.35, 0.9),
-    ("shelf", 0.2, 1.6),
-    ("desk", 0.45, 0.8),
-)
-
-
-def generated_room_xml(seed: int) -> tuple[str, list[float], list[float]]:
-    """An MJCF room with a few named furniture boxes, and its mission (start, goal)."""
-    rng = random.Random(seed)
-    length, width, height = rng.uniform(8.0, 10.0), rng.uniform(4.0, 5.5), rng.uniform(2.6, 3.0)
-    x_lo, x_hi, hw, hh = -1.1, length + 0.1, width / 2, height / 2
-    cx, hx = (x_lo + x_hi) / 2, (x_hi - x_lo) / 2
-    goal_x = length - 1.0
-
-    def box(name, size, pos, extra=' material="wall"'):
-        return f'<geom name="{name}" type="box" size="{size[0]:.2f} {size[1]:.2f} {size[2]:.2f}"' + (
-            f' pos="{pos[0]:.2f} {pos[1]:.2f} {pos[2]:.2f}"{extra}/>'
-        )
-
-    geoms = [
-        box("floor", (hx, hw + 0.1, 0.05), (cx, 0, -0.05), ' material="floor"'),
-        box("ceiling", (hx, hw + 0.1, 0.05), (cx, 0, height + 0.05), ' material="wall" rgba="0.9 0.9 0.9 0.15"'),
-        box("wall_back", (0.05, hw, hh), (x_lo + 0.05, 0, hh)),
-        box("wall_front", (0.05, hw, hh), (x_hi - 0.05, 0, hh)),
-        box("wall_left", (hx, 0.05, hh), (cx, hw + 0.05, hh)),
-        box("wall_right", (hx, 0.05, hh), (cx, -hw - 0.05, hh)),
-    ]
-    colours = ["0.6 0.45 0.3 1", "0.45 0.5 0.6 1", "0.7 0.6 0.4 1", "0.35 0.4 0.35 1", "0.55 0.35 0.35 1"]
-    x = rng.uniform(2.0, 2.6)
-    for i in range(rng.randint(2, 3)):
-        name, half, top = FURNITURE[rng.randrange(len(FURNITURE))]
-        sx, sy = rng.uniform(0.3, 0.6), half + rng.uniform(0.1, 0.4)
-        if x + sx > goal_x - 1.0:
-            break
-        y = rng.choice([-1, 1]) * rng.uniform(0.2, 0.8)
-        geoms.append(box(f"{name}_{i}", (sx, sy, top / 2), (x, y, top / 2), f' rgba="{colours[i % len(colours)]}"'))
-        x += rng.uniform(1.8, 2.4)
-    xml = (
-        f'<mujoco model="generated_{seed}"><visual><headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>'
-        '<global offwidth="640" offheight="480"/></visual><asset>'
-        '<texture name="floor" type="2d" builtin="checker" width="256" height="256" rgb1="0.42 0.36 0.3"'
-        ' rgb2="0.38 0.32 0.27"/><material name="floor" texture="floor" texrepeat="8 5"/>'
-        '<material name="wall" rgba="0.86 0.85 0.82 1"/></asset><worldbody>'
-        f'<light pos="{cx:.2f} 0 {height - 0.1:.2f}" dir="0 0 -1" diffuse="0.5 0.5 0.5"/>'
-        + "".join(geoms)
-        + "</worldbody></mujoco>"
-    )
-    return xml, [0.0, 0.0, 1.0], [round(goal_x, 2), 0.0, 1.0]
-
 
 def rooms_for(settings: Settings, scenes: list[str], generated: int, folder: Path, seed: int) -> list[Scene]:
+    """The bundled scenes and ``generated`` rooms of ``vlmppi scenes generate`` (seeds seed*1000 + k, their
+    MJCF kept in folder/rooms/)."""
+    from ..world.generate import generate_room
+
     out = [load_scene(s, settings.world.scenes_dir) for s in scenes]
     (folder / "rooms").mkdir(parents=True, exist_ok=True)
+    fmt = lambda p: ",".join(f"{v:.3f}" for v in p)  # noqa: E731
     for k in range(generated):
-        xml, start, goal = generated_room_xml(seed * 1000 + k)
-        path = folder / "rooms" / f"generated_{seed * 1000 + k}.xml"
-        path.write_text(xml)
-        fmt = lambda p: ",".join(str(v) for v in p)  # noqa: E731
-        out.append(load_scene(str(path), settings.world.scenes_dir, start=fmt(start), goal=fmt(goal)))
+        room = generate_room(seed * 1000 + k)
+        path = folder / "rooms" / f"generated_{room.seed}.xml"
+        path.write_text(room.xml)
+        out.append(load_scene(str(path), settings.world.scenes_dir, start=fmt(room.start), goal=fmt(room.goal)))
     return out
 
 
