@@ -57,8 +57,8 @@ planning:
   bias_gamma: 0.85
   # steps of the local fit that smooths each nominal sequence after its update; 0 = off
   smoothing_window: 9
-  # degree of that local polynomial fit
-  smoothing_order: 1
+  # degree of that local polynomial fit (2 keeps a climb or a descent)
+  smoothing_order: 2
   # torch intra-op threads; 0 keeps torch's choice
   threads: 0
   nav:

@@ -73,8 +73,10 @@ def _turning_per_metre(settings, scene, esdf, window: int) -> float:
 
 
 def test_smoothing_straightens_the_candidates(settings, apartment, apartment_esdf):
-    """Same state, same seeds: the smoothed ensemble's optimal trajectories turn much less per metre
-    (measured here: about 30 -> 9 deg/m)."""
+    """Same state, same seeds: the smoothed ensemble's optimal trajectories turn less per metre. Measured
+    with the routed planner: window 9, order 2 (the default) about 36 -> 26 deg/m; order 1 gave 30 -> 9
+    before the routes, but under the routes it flattened climbs and descents (high_fly under a 1.4 m
+    ceiling touched the boxes, low_fly stayed 0.87 m up): tests/test_safety.py, tests/test_mode_plugin.py."""
     raw = _turning_per_metre(settings, apartment, apartment_esdf, 0)
     smooth = _turning_per_metre(settings, apartment, apartment_esdf, settings.planning.smoothing_window)
-    assert smooth < 0.6 * raw, (raw, smooth)
+    assert smooth < 0.8 * raw, (raw, smooth)

@@ -186,7 +186,9 @@ class PlanningConfig(BaseModel):
         le=64,
         description="steps of the local fit that smooths each nominal sequence after its update; 0 = off",
     )
-    smoothing_order: int = Field(1, ge=0, le=4, description="degree of that local polynomial fit")
+    smoothing_order: int = Field(
+        2, ge=0, le=4, description="degree of that local polynomial fit (2 keeps a climb or a descent)"
+    )
     threads: int = Field(0, ge=0, description="torch intra-op threads; 0 keeps torch's choice")
     nav: NavConfig = NavConfig()
     collision: CollisionConfig = CollisionConfig()
