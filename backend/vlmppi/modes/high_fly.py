@@ -92,11 +92,11 @@ class HighFly(Mode):
     colour_name = "cyan"
     description = "climbs and flies high, passing over low obstacles"
     phrases = (
-        "fly higher to avoid obstacles",
-        "go over the obstacles",
-        "climb and fly high",
-        "gain altitude, fly near the ceiling",
+        "climb to a high altitude and fly over the obstacles",
+        "fly high up near the ceiling, above the furniture",
+        "gain height and pass overhead",
     )
+    selector_hints = (("height", 1.0),)
     Params = HighFlyParams
 
     def guide_cost(self, r, p: HighFlyParams, ctx: GuideContext) -> torch.Tensor:

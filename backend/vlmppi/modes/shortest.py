@@ -25,12 +25,13 @@ class Shortest(Mode):
     colour_name = "blue"
     description = "the most direct route to the goal along the mission axis"
     phrases = (
-        "fly to the goal efficiently",
-        "take the shortest path",
-        "go straight to the goal",
-        "the most direct route",
-        "just get there normally",
+        "the shortest and most direct path to the goal",
+        "fly straight ahead along the line to the destination",
+        "an efficient route with no detours",
+        "the least distance travelled to reach the target",
+        "head for the end point the plain, simple way",
     )
+    selector_hints = (("directness", 1.0),)
     Params = ShortestParams
 
     def guide_cost(self, r, p: ShortestParams, ctx: GuideContext) -> torch.Tensor:

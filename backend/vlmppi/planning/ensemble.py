@@ -23,6 +23,7 @@ from . import costs
 from .dynamics import rollout, sum_components
 from .guides import EnsembleGuide
 from .memory import tune_allocator
+from .smoothing import control_smoother, smooth_nominal
 
 tune_allocator()
 
@@ -95,6 +96,8 @@ class MppiEnsemble:
         self.u_lo = -self.u_hi
         self.t = torch.arange(1, self.H + 1, dtype=f32, device=dev) * self.dt
         self.U = torch.zeros(4, self.K, self.H, dtype=f32, device=dev)  # learned on top of the bias
+        smoother = control_smoother(self.H, cfg.smoothing_window, cfg.smoothing_order)
+        self._smooth_T = None if cfg.smoothing_window <= 1 else torch.tensor(smoother.T, dtype=f32, device=dev)
         self.yaw_goal = float(math.atan2(mission.n_long[1], mission.n_long[0]))
         self.route_tables = None  # planning/routes.py: each mode's cost-to-go and route frame (set below)
         self._last_time: float | None = None
@@ -305,6 +308,10 @@ class MppiEnsemble:
         w = torch.softmax(S * (-1.0 / self.cfg.temperature), dim=1)  # eq. 4
         # eq. 3 on the effective perturbations (after clamping): sum_n w_n (u_n - mean) = (sum_n w_n u_n) - mean
         self.U = torch.add(self.U, torch.matmul(w[:, None], u)[:, :, 0] - mean[:, :, 0], alpha=self.cfg.step_size)
+        # planning/smoothing.py: the update's own noise out of the sequence flown (U + bias), the bias kept
+        # (this step's bias: in the route frame it was rotated at the drone before sampling)
+        if self._smooth_T is not None:
+            self.U = smooth_nominal(self.U, self.bias, self._smooth_T)
         states, min_gap, feasible = self._optimal(np.asarray(state, dtype=np.float64))
         to_go, progress = self._progress(states)
         out = PlanResult(
