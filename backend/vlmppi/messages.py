@@ -13,11 +13,20 @@ from __future__ import annotations
 
 import copy
 import json
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictBool
+from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, StrictBool
 
 Vec3 = tuple[float, float, float]
+# what a request may carry for a number: a JSON number that is finite (NaN and Infinity, which Python's JSON
+# parser accepts, are refused), never a string or a boolean
+Finite = Annotated[float, Strict(), AllowInfNan(False)]
+StrictInteger = Annotated[int, Strict()]
+Position = tuple[
+    Annotated[Finite, Field(ge=-1000, le=1000)],
+    Annotated[Finite, Field(ge=-1000, le=1000)],
+    Annotated[Finite, Field(ge=-1000, le=1000)],
+]
 FlightState = Literal[
     "idle",
     "waiting",
@@ -31,8 +40,11 @@ FlightState = Literal[
     "link_lost",
     "odometry_lost",
     "emergency_stop",
+    "fault",
 ]
-ModeSource = Literal["selector", "lock", "initial", "fixed"]
+# who chose the mode flown: the selector, the operator's lock, the default before the first answer, fly --mode,
+# or a fallback (the selector could not choose: the mode flown before is kept)
+ModeSource = Literal["selector", "lock", "initial", "fixed", "fallback"]
 SelectorHealth = Literal["idle", "querying", "ok", "failing", "holding"]
 ParamValue = float | bool | list[float]
 
@@ -101,6 +113,9 @@ class FlightTelemetry(BaseModel):
     mode: str = Field(description="the key of the mode being flown")
     mode_index: int
     mode_source: ModeSource
+    mode_reason: str = Field(
+        "", description="why the mode shown is flown and who chose it (selector, operator lock, fallback, safety)"
+    )
     position: Vec3
     velocity: Vec3
     yaw: float
@@ -113,6 +128,10 @@ class FlightTelemetry(BaseModel):
     vehicle: VehicleStatusOut | None = Field(None, description="link, arming, autopilot mode, battery")
     safety: SafetyOut | None = Field(None, description="the safety layer, when one wraps the vehicle")
     camera: CameraOut | None = Field(None, description="present when the FPV comes from a stream")
+    fault_reason: str | None = Field(None, description="flight state fault: the error that stopped the mission loop")
+    real_time_factor: float | None = Field(
+        None, description="sim time advanced over wall time in the last seconds; None while the loop is not stepping"
+    )
 
 
 # --- the selector's queries and answers -------------------------------------------------------------------
@@ -127,7 +146,7 @@ class Decision(BaseModel):
     outcome: str = Field(
         "pending",
         description="pending, ok, or the failure's cause: timeout, http, connection, unparseable, "
-        "out_of_range, infeasible, no_match, error",
+        "out_of_range, infeasible, no_match, error; cancelled: the flight ended before the answer",
     )
     index: int | None = None
     key: str | None = None
@@ -197,6 +216,39 @@ class Event(BaseModel):
     t: float
     level: Literal["info", "warning"] = "info"
     text: str
+
+
+class ConsoleEvent(BaseModel):
+    """One entry of the console's event list (GET /api/events, the page's #events): every source writes this one
+    message into the service's one ring buffer (runtime/events.py)."""
+
+    seq: int = Field(description="increases by one per event, over the console's life")
+    t: float | None = Field(description="mission time, seconds; None when no mission was loaded")
+    wall_time: float = Field(description="when it happened, seconds since the epoch")
+    source: str = Field(description="operator | selector | mode | flight | safety | planner | loop | tuning")
+    kind: str = Field(description="what happened, within its source: lock, hold, answer, no_match, fault, ...")
+    level: Literal["info", "warning", "error"] = "info"
+    text: str
+    who: str | None = Field(None, description="an operator command's client")
+
+
+class ModeTime(BaseModel):
+    key: str
+    time_s: float = Field(description="time flown in the mode")
+    sources: list[str] = Field(description="who chose it: selector, lock, initial, fallback, fixed")
+
+
+class MissionSummary(BaseModel):
+    """A mission that ended: what the page's #summary shows."""
+
+    outcome: str
+    reason: str = Field("", description="the fault, the contact, the safety layer's reason")
+    time_s: float
+    path_length_m: float
+    avg_speed_mps: float
+    min_clearance_m: float | None
+    modes: list[ModeTime]
+    record: str | None = None
 
 
 # --- scenes and modes --------------------------------------------------------------------------------------
@@ -272,10 +324,15 @@ class Telemetry(FlightTelemetry):
     goal: Vec3
     fpv_frame: int = Field(description="id of the latest FPV frame, 0 when none was rendered")
     replay: ReplayState | None = Field(None, description="present when the console replays a record")
+    time_scale: float = Field(1.0, description="the pace asked for, x real time (0: as fast as the CPU allows)")
+    events_seq: int = Field(0, description="seq of the newest console event (GET /api/events?after=...)")
+    modes_rev: int = Field(0, description="changes when a mode's menu entry or parameters change (GET /api/modes)")
+    summary: MissionSummary | None = Field(None, description="the mission that ended, until the next start or reset")
 
 
 class Health(BaseModel):
-    status: Literal["ok"] = "ok"
+    status: Literal["ok", "fault"] = Field("ok", description="fault (HTTP 503): the mission loop stopped on an error")
+    fault_reason: str | None = None
     version: str
     scene: str
     selector: str
@@ -293,49 +350,58 @@ class ConsoleConfig(BaseModel):
     viser_url: str | None
     control_requires_token: bool
     replay: bool
+    clearance_warn_m: float = Field(0.15, description="clearance below this is amber on the page (eps_nom)")
+    clearance_danger_m: float = Field(0.05, description="clearance below this is red")
 
 
-class StartRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+# Requests: unknown fields, NaN/Infinity, strings for numbers and numbers for booleans are all a 422. The limits
+# that depend on the running console (mode keys and indices, the instruction's length, bundled scenes, each
+# mode's parameters) are put into the OpenAPI document by server/openapi.py, so /openapi.json states them too.
+
+
+class Request(BaseModel):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+
+class StartRequest(Request):
     scene: str | None = Field(None, max_length=300, description="a bundled scene name; default: the current one")
-    start: Vec3 | None = None
-    goal: Vec3 | None = None
+    start: Position | None = Field(None, description="world x, y, z; inside the map and not in an obstacle")
+    goal: Position | None = Field(None, description="world x, y, z; inside the map and not in an obstacle")
 
 
-class CommandRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    text: str = Field(max_length=2000, description="a new instruction for the selector")
+class CommandRequest(Request):
+    text: str = Field(max_length=2000, description="a new instruction for the selector (not only whitespace)")
 
 
-class ModeRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    mode: str | int | None = Field(description="a mode key or index to lock, or null for automatic selection")
+class ModeRequest(Request):
+    mode: Annotated[str, Strict(), Field(max_length=64)] | Annotated[StrictInteger, Field(ge=0)] | None = Field(
+        description="a mode key or index to lock, or null for automatic selection"
+    )
 
 
-class ModePatch(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    enabled: bool | None = None
-    params: dict[str, ParamValue] | None = Field(
+PatchValue = StrictInteger | Finite | StrictBool | list[Finite]
+
+
+class ModePatch(Request):
+    enabled: StrictBool | None = None
+    params: dict[str, PatchValue] | None = Field(
         None, description="guide parameters of the mode, validated against their ranges (e.g. delta_ref_m)"
     )
 
 
-class TakeoffRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class TakeoffRequest(Request):
     confirm: StrictBool = Field(False, description="must be true: the drone climbs")
-    z_m: float | None = Field(None, gt=0, le=50, description="altitude to climb to; default the goal's")
+    z_m: Finite | None = Field(None, gt=0, le=50, description="altitude to climb to; default the goal's")
 
 
-class EmergencyStopRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class EmergencyStopRequest(Request):
     confirm: StrictBool = Field(False, description="must be true: the motors stop in the air and the drone falls")
 
 
-class ReplayControl(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class ReplayControl(Request):
     action: Literal["play", "pause", "seek"]
-    t: float | None = Field(None, ge=0, description="seek: the record time to show, seconds")
-    speed: float | None = Field(None, gt=0, le=64, description="replay speed x real time")
+    t: Finite | None = Field(None, ge=0, description="seek: the record time to show, seconds")
+    speed: Finite | None = Field(None, gt=0, le=64, description="replay speed x real time")
 
 
 class Ack(BaseModel):
@@ -359,6 +425,8 @@ MESSAGES: dict[str, type[BaseModel]] = {
         Plan,
         OperatorCommand,
         Event,
+        ConsoleEvent,
+        MissionSummary,
         Health,
         ConsoleConfig,
         ModeInfo,

@@ -68,6 +68,7 @@ class GroundingScheduler:
         self.always_render = always_render
         self.instruction: str | None = None
         self._instruction_changed = False
+        self._settled = False  # the instruction was answered "fits no mode": not asked again until it changes
         self._pending: tuple[Decision, Future, float] | None = None  # decision, future, wall time sent
         self._last_query_t: float | None = None
         self.latencies: list[float] = []
@@ -115,6 +116,8 @@ class GroundingScheduler:
         """A new query is due: a new instruction, or requery_s since the last one (none pending)."""
         if self.instruction is None or self._pending is not None:
             return False
+        if self._settled and not self._instruction_changed:
+            return False
         return self._instruction_changed or self._last_query_t is None or t - self._last_query_t >= self.cfg.requery_s
 
     def query(
@@ -131,6 +134,7 @@ class GroundingScheduler:
         with self._lock:
             instruction = self.instruction
             self._instruction_changed = False
+            self._settled = False
         available = candidates.available
         prompt = selection_prompt(instruction, available)
         overlay = jpeg = None
@@ -197,6 +201,7 @@ class GroundingScheduler:
             self.failures_in_row = 0
         elif d.outcome != "no_match":  # an instruction that fits no mode is not the selector failing
             self.failures_in_row += 1
+        self._settled = d.outcome == "no_match"
 
     def close(self) -> None:
         self._pool.shutdown(wait=False, cancel_futures=True)

@@ -18,19 +18,22 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Annotated, ClassVar
 
 import torch
 from pydantic import BaseModel, ConfigDict, Field
 
-Vec4 = tuple[float, float, float, float]
+# a bias component: an acceleration (m/s^2) or, the fourth, a yaw rate (rad/s); beyond +-10 the planner's clip
+# (planning.a_max_mps2, yaw_rate_max_rps) makes it meaningless, and a NaN would poison every rollout
+BiasComponent = Annotated[float, Field(ge=-10, le=10)]
+Vec4 = tuple[BiasComponent, BiasComponent, BiasComponent, BiasComponent]
 Weight = float | torch.Tensor
 
 
 class ModeParams(BaseModel):
     """The parameters every mode has; a mode's own subclass adds its guide's (with ranges and descriptions)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)  # NaN or inf in a weight poisons every rollout
 
     v_max_mps: float = Field(1.2, gt=0, le=5, description="soft speed limit of J_nav")
     bias: Vec4 = Field(

@@ -19,9 +19,11 @@ class HighFlyParams(ModeParams):
     )
     w_z: float = Field(8.0, ge=0, le=100, description="weight of (z - z_ref(t))^2")
     z_ref_m: float = Field(2.35, gt=0, le=10, description="cruise altitude")
-    z_ramp_s: float = Field(1.5, gt=0, description="z_ref(t) reaches the cruise altitude this far into the horizon")
+    z_ramp_s: float = Field(
+        1.5, gt=0, le=60, description="z_ref(t) reaches the cruise altitude this far into the horizon"
+    )
     descend_radius_m: float = Field(
-        1.8, ge=0, description="horizontal distance to the goal where z_ref returns to the goal's altitude"
+        1.8, ge=0, le=100, description="horizontal distance to the goal where z_ref returns to the goal's altitude"
     )
     alpha0: float = Field(3.0, ge=0, le=100, description="forward reward at t=0")
     alpha_decay: float = Field(0.95, gt=0, le=1, description="alpha(t) = alpha0 * alpha_decay^t")

@@ -7,6 +7,8 @@ is due. The planner always plans every registered mode; the tracker follows the 
 from __future__ import annotations
 
 import math
+import time
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,6 +22,7 @@ from ..vehicle.base import Vehicle, VehicleState
 from ..world.esdf import Esdf
 from ..world.scene import Scene
 from .clock import SimClock
+from .events import EventLog
 from .recording import NullRecorder
 
 
@@ -64,6 +67,7 @@ class MissionLoop:
     instructions: list = field(default_factory=list)  # [(t, text)] given to the selector at sim time t
     recorder: object = field(default_factory=NullRecorder)  # the flight record (runtime/recording.py)
     camera: object | None = None  # a streamed camera (grounding/stream.py); None: the vehicle renders its FPV
+    events: EventLog = field(default_factory=EventLog)  # the console's event list (the service passes its own)
 
     def __post_init__(self):
         s = self.settings
@@ -90,6 +94,11 @@ class MissionLoop:
         self.enabled = [True] * len(MODES)  # modes on the selector's menu
         self.land_z = float(self.scene.bounds()[0][2]) + 0.15
         self.timeline: list[dict] = [{"t": 0.0, "key": MODES[self.mode].key, "source": self.mode_source}]
+        self.mode_reason = "fly --mode: the mode given"
+        if self.grounding is not None:
+            self.mode_reason = "the default mode until the selector's first answer"
+        self.fault_reason: str | None = None
+        self._rtf_window: deque = deque()  # (wall monotonic, sim t) at PID ticks: the real-time factor
         self.safety = self.vehicle if hasattr(self.vehicle, "assess") else None  # vehicle/safety.py
         self._camera_stale = False
 
@@ -105,10 +114,32 @@ class MissionLoop:
 
     # --- mode changes -------------------------------------------------------------------------------
 
-    def set_mode(self, index: int, source: str, t: float) -> None:
+    def set_mode(self, index: int, source: str, t: float, reason: str = "") -> None:
         if index != self.mode or source != self.mode_source:
             self.timeline.append({"t": round(t, 3), "key": MODES[index].key, "source": source})
         self.mode, self.mode_source = index, source
+        self.mode_reason = reason[:300]
+
+    def fault(self, why: str) -> None:
+        """The loop failed (an exception in a tick): the flight ends with outcome ``fault`` and the vehicle holds.
+        A real vehicle goes into its autopilot's own hold; the sim is simply no longer stepped, so the drone stays
+        exactly where it is. Never raises: it runs when something is already broken."""
+        self.fault_reason = why[:500]
+        self.outcome = "fault"
+        self._rtf_window.clear()
+        try:
+            if hasattr(getattr(self.vehicle, "vehicle", self.vehicle), "arm"):  # an autopilot under the safety layer
+                self.vehicle.hold()
+            else:
+                self.vehicle.command(np.zeros(3), 0.0)
+        except Exception as e:
+            self.fault_reason += f"; the vehicle's hold failed too ({type(e).__name__}: {e})"
+        try:
+            t = self.vehicle.state().t
+        except Exception:
+            t = self.step_count * self.dt_phys
+        self.events.emit(t, "loop", "fault", f"mission loop fault, the vehicle holds: {self.fault_reason}", "error")
+        self.recorder.log_event(t, f"fault: {self.fault_reason}", warn=True)
 
     def hold(self, st: VehicleState, why: str, kind: str = "selector", at: np.ndarray | None = None) -> None:
         if self.flight_state not in ("holding", "landing", "landed"):
@@ -136,11 +167,11 @@ class MissionLoop:
         if index is None:
             self.locked = False
             if self.grounding is not None:
-                self.mode_source = "selector"
+                self.set_mode(self.mode, "selector", t, "Auto: the selector chooses again (asked now)")
                 self.grounding.request_query()
         else:
             self.locked = True
-            self.set_mode(index, "lock", t)
+            self.set_mode(index, "lock", t, f"locked by the operator at t = {t:.1f} s")
             if self.flight_state == "waiting":
                 self.resume()
 
@@ -149,21 +180,50 @@ class MissionLoop:
         d = g.poll(st.t)
         if d is not None:
             self.recorder.answer(d)
+            self._answered(st, d)
             if d.outcome == "ok":
                 if not self.locked:
-                    self.set_mode(d.index, "selector", st.t)
+                    self.set_mode(d.index, "selector", st.t, f"selector: {d.reason}")
                 if self.flight_state == "waiting" or (self.flight_state == "holding" and self.hold_kind == "selector"):
+                    self.resume()
+            elif d.outcome == "no_match":
+                # answered once (the scheduler asks again only for a new instruction or menu): the drone flies on
+                if not self.locked:
+                    why = f"no mode fits the instruction: keeps {MODES[self.mode].key} ({d.reason})"
+                    self.set_mode(self.mode, "fallback", st.t, why)
+                if self.flight_state == "waiting":
                     self.resume()
             elif g.holding:
                 self.hold(st, f"{g.failures_in_row} selector failures in a row, last: {d.outcome}: {d.reason}"[:300])
         if g.due(st.t):
             self._query(st)
 
+    def _answered(self, st: VehicleState, d) -> None:
+        """The selector's answer in the event list, with what it means for the flight."""
+        if d.outcome == "ok":
+            lock = f" (not flown: {MODES[self.mode].key} is locked)" if self.locked else ""
+            self.events.emit(st.t, "selector", "answer", f"selector chose {d.key}{lock}: {d.reason}")
+        elif d.outcome == "no_match":
+            self.events.emit(
+                st.t,
+                "selector",
+                "no_match",
+                f"no mode fits «{d.instruction[:120]}»: {d.reason}; the drone keeps flying {MODES[self.mode].key} "
+                "(the selector is asked again when the instruction changes)",
+                "warning",
+            )
+        else:
+            self.events.emit(
+                st.t, "selector", d.outcome, f"selector failed ({d.outcome}): {d.reason}; keeps the mode", "warning"
+            )
+
     def _safety(self, st: VehicleState) -> None:
         """Act on what the safety layer saw: hold (keeping a hold the operator or selector already has), resume
         its own hold, or end the flight."""
         for ev in self.safety.assess(st):
             self.recorder.safety(ev)
+            level = _SAFETY_LEVEL.get(ev.action, "info")
+            self.events.emit(ev.t, "safety", ev.action, f"safety {ev.action} ({ev.cause}): {ev.reason}", level)
             if ev.action == "hold" and self.flight_state in ("waiting", "flying"):
                 self.hold(st, f"safety: {ev.reason}"[:300], kind="safety", at=self.safety.hold_point(st))
             elif ev.action == "resume" and self.flight_state == "holding" and self.hold_kind == "safety":
@@ -252,6 +312,7 @@ class MissionLoop:
             self.vehicle.command(v_b, r)
             self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
             self._check_end(st)
+            self._rtf_sample(st.t)
             self.recorder.telemetry(self.telemetry(st))
         self.vehicle.advance(self.slice_steps * self.dt_phys)
         self.step_count += self.slice_steps
@@ -272,6 +333,21 @@ class MissionLoop:
         elif st.t >= m.timeout_s:
             self.outcome = "timeout"
 
+    def _rtf_sample(self, t: float) -> None:
+        now = time.monotonic()
+        w = self._rtf_window
+        w.append((now, t))
+        while len(w) > 2 and now - w[0][0] > 3.0:  # a moving window of the last 3 s of wall time
+            w.popleft()
+
+    def real_time_factor(self) -> float | None:
+        """Sim time advanced over wall time in the window; None when the loop has not stepped for 0.5 s."""
+        w = self._rtf_window
+        if len(w) < 2 or time.monotonic() - w[-1][0] > 0.5:
+            return None
+        wall = w[-1][0] - w[0][0]
+        return round((w[-1][1] - w[0][1]) / wall, 3) if wall > 0.2 else None
+
     def telemetry(self, st: VehicleState) -> FlightTelemetry:
         """What the loop knows at this instant: the flight record's telemetry and the core of the console's."""
         g = self.grounding
@@ -279,7 +355,9 @@ class MissionLoop:
         if g is not None:
             last = g.decisions[-1] if g.decisions else None
             status = (
-                "holding"
+                "idle"  # the flight ended: nothing is asked any more
+                if self.outcome is not None
+                else "holding"
                 if g.holding
                 else "querying"
                 if g.pending
@@ -299,17 +377,25 @@ class MissionLoop:
             mode=MODES[self.mode].key,
             mode_index=self.mode,
             mode_source=self.mode_source,
+            mode_reason=self.mode_reason,
             position=np.round(st.p, 4).tolist(),
             velocity=np.round(st.v, 4).tolist(),
             yaw=round(st.yaw, 4),
             speed_mps=round(float(np.linalg.norm(st.v)), 4),
             altitude_m=round(float(st.p[2]), 4),
-            clearance_m=round(self.esdf.distance_at(st.p) - self.settings.vehicle.radius_m, 4),
+            clearance_m=self._clearance(st.p),
             instruction=g.instruction if g is not None else None,
             planner_ms=round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
             selector=selector,
+            fault_reason=self.fault_reason,
+            real_time_factor=self.real_time_factor(),
             **self._vehicle_telemetry(),
         )
+
+    def _clearance(self, p: np.ndarray) -> float:
+        if not np.all(np.isfinite(p)):  # a broken state (the loop faults on it) must not break the telemetry too
+            return 0.0
+        return round(self.esdf.distance_at(p) - self.settings.vehicle.radius_m, 4)
 
     def _vehicle_telemetry(self) -> dict:
         """The vehicle's status, the safety layer's state and the streamed camera's, for the console's vehicle
@@ -332,6 +418,7 @@ class MissionLoop:
             self.grounding.close()
             for d in self.grounding.decisions:  # answers that never came back are recorded as such
                 if d.outcome == "pending":
+                    d.outcome, d.reason = "cancelled", "the flight ended before the answer came"
                     self.recorder.answer(d, st.t)
             decisions = [d.model_dump() for d in self.grounding.decisions]
         result = FlightResult(
@@ -342,16 +429,19 @@ class MissionLoop:
             modes=self.timeline,
             decisions=decisions,
         )
-        self.recorder.telemetry(self.telemetry(st))
-        self.recorder.close(
-            {
-                "outcome": result.outcome,
-                "time_s": round(st.t, 3),
-                "modes": sorted({m["key"] for m in self.timeline}),
-                "contact_with": result.contact,
-            },
-            t=st.t,
-        )
+        try:
+            self.recorder.telemetry(self.telemetry(st))
+        except Exception:  # a faulted loop may not make telemetry any more: the record still closes
+            pass
+        outcome = {
+            "outcome": result.outcome,
+            "time_s": round(st.t, 3),
+            "modes": sorted({m["key"] for m in self.timeline}),
+            "contact_with": result.contact,
+        }
+        if self.fault_reason:
+            outcome["fault"] = self.fault_reason
+        self.recorder.close(outcome, t=st.t)
         return result
 
     def run(self) -> FlightResult:
@@ -360,3 +450,6 @@ class MissionLoop:
         st = self.vehicle.state()
         self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
         return self.finish()
+
+
+_SAFETY_LEVEL = {"hold": "warning", "refuse": "warning", "land": "warning", "end": "error", "emergency_stop": "error"}

@@ -431,6 +431,11 @@ class FlightRecorder:
             warn=not ok,
         )
 
+    @_safe
+    def log_event(self, t: float, text: str, warn: bool = False) -> None:
+        """A line in /log from outside the recorder's own channels (a fault of the loop)."""
+        self._event(t, text, warn)
+
     def _event(self, t: float, text: str, warn: bool = False) -> None:
         from foxglove import messages as fm
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..config import CameraConfig, Settings
 from ..grounding.camera import PinholeCamera
-from ..messages import Decision, ModeInfo, ReplayState, Telemetry
+from ..messages import ConsoleEvent, Decision, ModeInfo, ReplayState, Telemetry
 from ..modes import MODES
 from ..world.scene import Mission, Scene, StaticGeom
 from .records import RecordError, read_record
@@ -100,6 +100,19 @@ class ReplayService(FrameSource):
         self.frames = _Timeline([(t, bytes(m.data)) for t, m in frames])
         self.queries = [m for _, m in rec.messages.get("/selector/query", [])]
         self.answers = {round(m["t_query"], 4): m for _, m in rec.messages.get("/selector/answer", [])}
+        t0 = info.get("t0_ns", 0) / 1e9
+        self.log = [  # the record's /log as the event list, shown up to the replay's time
+            ConsoleEvent(
+                seq=i + 1,
+                t=round(t, 3),
+                wall_time=round(t0 + t, 3),
+                source="record",
+                kind="log",
+                level="warning" if int(getattr(m, "level", 2)) >= 3 else "info",
+                text=str(getattr(m, "message", ""))[:500],
+            )
+            for i, (t, m) in enumerate(rec.messages.get("/log", []))
+        ]
         meta = rec.metadata.get("vlmppi.flight", {})
         name = meta.get("selector") or (self.queries[0]["selector"] if self.queries else "none")
         self.selector = SimpleNamespace(name=name, reads_image=any(q.get("image_sent") for q in self.queries))
@@ -236,6 +249,8 @@ class ReplayService(FrameSource):
             self._frame_id,
             replay=self.replay_state(),
         )
+        shown = [e.seq for e in getattr(self, "log", []) if e.t <= t + 1e-9]
+        snap = snap.model_copy(update={"events_seq": shown[-1] if shown else 0, "time_scale": self._speed})
         self._snapshot = (snap, snap.model_dump_json())  # one object, so readers see a matching pair
 
     def snapshot(self) -> Telemetry:
@@ -248,6 +263,12 @@ class ReplayService(FrameSource):
 
     def decisions(self) -> list[Decision]:
         return [Decision.model_validate(d) for d in self._decisions_at(self._t)]
+
+    def events_since(self, after: int = 0, limit: int = 200) -> list[ConsoleEvent]:
+        shown = [e for e in self.log if e.t <= self._t + 1e-9 and e.seq > after]
+        return shown[-limit:]
+
+    fault_reason = None  # a replay never faults the way a loop does: its record says what happened
 
     def trail(self) -> np.ndarray:
         return self.positions[: self.tel.index(self._t) + 1][-2000:]

@@ -3,33 +3,45 @@
 One thread owns everything that steps or renders (MuJoCo, torch, the GL context): the loop thread.
 Other threads (HTTP handlers, the viser bridge) only read the latest telemetry snapshot and FPV frame,
 and send commands, which the loop thread runs between slices. A command returns once it has run.
+
+The loop is supervised: an exception in a tick ends the flight with the state ``fault`` and its reason (the
+vehicle holds, the record closes with it, /api/health answers 503) until Reset or Start.
+
+What Reset keeps: the scene and its mission (start, goal), the instruction (Start flies it) and the event list.
+What it restores: the drone at the start, idle; every mode on the menu; every parameter at its configured value
+(config, environment, command line); Auto selection; no selector answers; no fault. A new Start after a mission
+ended keeps the menu and the tuned parameters (only Reset restores them) and begins in Auto.
 """
 
 from __future__ import annotations
 
+import json
 import logging
 import queue
 import threading
 import time
 from concurrent.futures import Future
+from pathlib import Path
 
 import numpy as np
 
 from ..config import Settings
 from ..grounding.camera import PinholeCamera
 from ..grounding.overlay import encode_jpeg, fpv_overlay
-from ..grounding.scheduler import GroundingScheduler, check_instruction
+from ..grounding.scheduler import GroundingScheduler, InstructionError, check_instruction
 from ..grounding.selectors import make_selector
-from ..messages import Decision, ModeInfo, Telemetry
-from ..modes import MODES, resolve_mode
+from ..messages import ConsoleEvent, Decision, ModeInfo, Telemetry
+from ..modes import BY_KEY, KEYS, MODES, ModeError, resolve_mode
 from ..planning.ensemble import MppiEnsemble, heading_to_goal
 from ..vehicle.base import VehicleError
 from ..world.scene import Scene, SceneError, load_scene
 from .clock import SimClock, WallClock
+from .events import EventLog, TelemetryWatch, operator_client
 from .flight import check_mission, world_for
 from .mission import MissionLoop
 from .recording import open_recorder
 from .snapshot import FrameSource, candidates_out, console_snapshot, mode_out
+from .summary import mission_summary
 from .vehicles import is_real, make_camera, make_vehicle, with_start
 
 log = logging.getLogger(__name__)
@@ -78,6 +90,12 @@ class MissionService(FrameSource):
         self.active = False  # the loop is stepping (a mission was started and has not ended)
         self._instruction: str | None = None
         self._early_commands: list[tuple] = []  # commands before the first start, for the record
+        self.events = EventLog()  # the console's event list: every source writes here
+        self._watch = TelemetryWatch(self.events)
+        self.modes_rev = 0  # a mode's menu entry or parameters changed: the page reloads /api/modes
+        self._summary = None  # the mission that ended (MissionSummary), until the next start or reset
+        # the parameters the console started with: what Reset restores
+        self._configured_params = {m.key: settings.modes.params(m.key) for m in MODES}
         if scene is None:  # a real vehicle on a scan, no MJCF: the world is the map
             from ..world.scene import parse_point
             from .vehicles import map_scene
@@ -96,16 +114,22 @@ class MissionService(FrameSource):
 
     # --- construction (loop thread, or before it starts) --------------------------------------------
 
-    def _build(self, scene: Scene) -> None:
+    def _build(self, scene: Scene, keep_menu: bool = False) -> None:
         s = self.settings
         esdf = world_for(scene, s, check=not self.real)  # a real drone's start is where it is: checked at Start
         if self.real:
             check_mission(scene, esdf, s.vehicle.radius_m, which=("goal",))
         old = getattr(self, "loop", None)
         if old is not None:
-            old.finish(if_unfinished="reset")  # closes its selector and its flight record
+            try:
+                old.finish(if_unfinished="reset")  # closes its selector and its flight record
+            except Exception:  # a loop that faulted may fail to finish: the new one must still be built
+                log.exception("finishing the last flight failed")
             if not self.real:
-                old.vehicle.close()
+                try:
+                    old.vehicle.close()
+                except Exception:
+                    log.exception("closing the last sim vehicle failed")
         r = s.vehicle.radius_m
         if self.real:
             vehicle = self._real_vehicle
@@ -128,11 +152,16 @@ class MissionService(FrameSource):
             grounding=grounding,
             query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919),
             camera=self.stream,
+            events=self.events,
         )
+        if keep_menu and old is not None and len(old.enabled) == len(self.loop.enabled):
+            self.loop.enabled = list(old.enabled)
         if self._instruction:
             grounding.set_instruction(self._instruction)
         self.scene = scene
         self.active = False
+        self._summary = None
+        self._watch.reset()
         self.loop.plan = self.loop.planner.step(vehicle.state().x)  # candidates to show before the start
         self._publish()
 
@@ -169,25 +198,53 @@ class MissionService(FrameSource):
         while not self._stop.is_set():
             self._drain_commands()
             loop = self.loop
-            if self.active and loop.outcome is None:
-                try:
+            try:
+                if self.active and loop.outcome is None:
                     loop.tick()
-                except Exception:  # a bug must not kill the console: report it and stop stepping
-                    log.exception("mission loop failed")
-                    self.active = False
-                if loop.step_count % pid_every == 0:
+                    if loop.step_count % pid_every == 0:
+                        self._publish()
+                else:
+                    loop.clock.reanchor()  # pacing starts afresh when stepping resumes
+                    time.sleep(0.02)
                     self._publish()
-                if loop.outcome is not None:
-                    self.active = False
-                    loop.finish()  # the record is closed with the outcome now, not at the next reset
-                    self._publish()
-            else:
-                loop.clock.reanchor()  # pacing starts afresh when stepping resumes
-                time.sleep(0.02)
-                self._publish()
-            self._maybe_render()
+                self._maybe_render()
+            except Exception as e:  # a bug must not kill the console, nor leave the drone flying blind
+                self._fault(loop, e)
+            if self.active and loop.outcome is not None:
+                self._end(loop)
             if self.time_scale <= 0 and self.active:
                 time.sleep(0)  # let the HTTP threads have the GIL
+
+    def _fault(self, loop: MissionLoop, e: Exception) -> None:
+        if not self.active or loop.outcome is not None:  # idle or ended: nothing flies; say it once a while
+            now = time.monotonic()
+            if now - getattr(self, "_last_idle_error", 0.0) > 10.0:
+                self._last_idle_error = now
+                log.exception("console loop error while no mission flies")
+            time.sleep(0.02)
+            return
+        log.exception("mission loop failed: the vehicle holds, the flight state is fault")
+        where = ""
+        tb = e.__traceback__
+        while tb is not None and tb.tb_next is not None:
+            tb = tb.tb_next
+        if tb is not None:
+            where = f" (at {Path(tb.tb_frame.f_code.co_filename).name}:{tb.tb_lineno})"
+        loop.fault(f"{type(e).__name__}: {e}{where}")
+
+    def _end(self, loop: MissionLoop) -> None:
+        """The flight has its outcome: close its record now (not at the next reset) and keep its summary."""
+        self.active = False
+        record = self.record_path
+        try:
+            loop.finish()
+        except Exception:
+            log.exception("closing the flight failed")
+        try:
+            self._summary = mission_summary(loop, record)
+        except Exception:
+            log.exception("the mission summary failed")
+        self._publish()
 
     def _drain_commands(self) -> None:
         while True:
@@ -238,7 +295,7 @@ class MissionService(FrameSource):
         if plan is not None:
             for row, k in enumerate(plan.modes):
                 cands[k] = plan.states[row, :, 0:3]
-                feas[k] = bool(plan.feasible[row]) and loop.enabled[k]
+                feas[k] = bool(plan.feasible[row]) and (loop.enabled[k] or k == loop.mode)  # the flown one shows
         overlay = fpv_overlay(
             image, cands, feas, st.R, st.p, self.camera, self.settings.camera.line_width_px, highlight=loop.mode
         )
@@ -250,10 +307,32 @@ class MissionService(FrameSource):
     # --- telemetry ----------------------------------------------------------------------------------
 
     def _publish(self) -> None:
+        try:
+            self._publish_snapshot()
+        except Exception:
+            loop = self.loop
+            if loop.outcome != "fault" or self._snapshot is None:
+                raise
+            # the loop faulted and its state cannot be read any more: the last snapshot, saying so
+            self._seq += 1
+            snap = self._snapshot[0].model_copy(
+                update=dict(
+                    seq=self._seq,
+                    flight_state="fault",
+                    fault_reason=loop.fault_reason,
+                    real_time_factor=None,
+                    events_seq=self.events.last_seq,
+                    summary=self._summary,
+                )
+            )
+            self._snapshot = (snap, snap.model_dump_json())
+
+    def _publish_snapshot(self) -> None:
         loop = self.loop
         tel = loop.telemetry(loop.vehicle.state())
         if not self.active and loop.outcome is None:
             tel.flight_state = "idle"
+        self._watch.see(tel)
         plan = loop.plan
         g = loop.grounding
         self._seq += 1
@@ -269,6 +348,13 @@ class MissionService(FrameSource):
             g.decisions[-1] if g.decisions else None,
             [] if plan is None else candidates_out(plan.modes, plan.states, plan.feasible, loop.enabled),
             self._frame_id,
+        ).model_copy(
+            update={
+                "time_scale": self.time_scale,
+                "events_seq": self.events.last_seq,
+                "modes_rev": self.modes_rev,
+                "summary": self._summary,
+            }
         )
         self._snapshot = (snap, snap.model_dump_json())  # one object, so readers see a matching pair
 
@@ -282,6 +368,14 @@ class MissionService(FrameSource):
 
     def decisions(self) -> list[Decision]:
         return list(self.loop.grounding.decisions)
+
+    def events_since(self, after: int = 0, limit: int = 200) -> list[ConsoleEvent]:
+        return self.events.since(after, limit)
+
+    @property
+    def fault_reason(self) -> str | None:
+        snap = self.snapshot()
+        return snap.fault_reason if snap.flight_state == "fault" else None
 
     def trail(self) -> np.ndarray:
         tr = self.loop.track
@@ -301,22 +395,29 @@ class MissionService(FrameSource):
             loop.recorder.command(0.0, name, args, ok, message)
         self._early_commands.clear()
 
-    def _note(self, name: str, args: dict, ok: bool, message: str) -> None:
+    def _note(self, name: str, args: dict, ok: bool, message: str, who: str | None = None) -> None:
         loop = self.loop
+        t = loop.vehicle.state().t
         if loop.recorder.dead and not self.active:
             self._early_commands = (self._early_commands + [(name, args, ok, message)])[-100:]
         else:
-            loop.recorder.command(loop.vehicle.state().t, name, args, ok, message)
+            loop.recorder.command(t, name, args, ok, message)
+        what = _command_text(name, args)
+        text = f"{what}: {message}" if message and message not in what else what
+        if not ok:
+            text = f"{what} refused: {message}"
+        self.events.emit(t, "operator", name, text, "info" if ok else "warning", who)
 
     def _recorded(self, name: str, args: dict, fn, check=None):
         """Run command ``fn`` on the loop thread and put it in the flight record, refused or not.
         ``check`` validates first, off the loop thread; what it returns is passed to ``fn``."""
+        who = operator_client.get()
         if check is not None:
             try:
                 checked = check()
             except Exception as e:
                 why = str(e)
-                self.call(lambda: self._note(name, args, False, why))
+                self.call(lambda: self._note(name, args, False, why, who))
                 raise
         else:
             checked = None
@@ -325,9 +426,9 @@ class MissionService(FrameSource):
             try:
                 res = fn() if check is None else fn(checked)
             except Exception as e:
-                self._note(name, args, False, str(e))
+                self._note(name, args, False, str(e), who)
                 raise
-            self._note(name, args, True, "" if res is None else str(res))
+            self._note(name, args, True, "" if res is None else _ack_text(res), who)
             return res
 
         return self.call(body)
@@ -363,9 +464,10 @@ class MissionService(FrameSource):
             if self.real:
                 self._start_real(new or self.scene)
             elif new is not None:
-                self._build(new)
+                self._build(new, keep_menu=True)
             elif self.loop.outcome is not None:
-                self._build(self.scene)  # the last mission ended: fly it again from the start
+                self._build(self.scene, keep_menu=True)  # the last mission ended: fly it again from the start
+            self._summary = None
             self.active = True  # with no instruction yet the loop flies the default mode at once
             self._open_record()
             return "waiting" if self.loop.grounding.instruction else "flying"
@@ -384,7 +486,7 @@ class MissionService(FrameSource):
         if "on_ground" in st.flags:
             raise CommandError("the drone is on the ground: Take off first")
         here = with_start(scene, v.state().p)
-        self._build(here)
+        self._build(here, keep_menu=True)
         try:
             check_mission(here, self.loop.esdf, self.settings.vehicle.radius_m, which=("start",))
         except SceneError as e:
@@ -444,12 +546,13 @@ class MissionService(FrameSource):
             return self._vehicle_action("emergency_stop", {}, lambda v: None)
         # into the record first, from this thread (the recorder locks): the stop ends the flight, and the loop
         # closes the record as soon as it sees that
-        self._note("emergency_stop", {}, True, "sent: disarming the motors")
+        who = operator_client.get()
+        self._note("emergency_stop", {}, True, "sent: disarming the motors", who)
         try:
             self._real_vehicle.emergency_stop()
         except VehicleError as e:
             why = str(e)
-            self._note("emergency_stop", {}, False, why)
+            self._note("emergency_stop", {}, False, why, who)
             raise CommandError(why) from None
         return "motors disarmed"
 
@@ -488,16 +591,35 @@ class MissionService(FrameSource):
         return self._recorded("land", {}, fn)
 
     def reset(self) -> str:
+        who = operator_client.get()
+
         def fn():
-            self._note("reset", {}, True, "reset to the start")  # into the record of the flight it ends
+            self._note("reset", {}, True, "reset to the start", who)  # into the record of the flight it ends
+            restored = self._restore_configured_params()
             self._build(self.scene)
+            self.modes_rev += 1
+            if restored:
+                self.events.emit(
+                    0.0, "tuning", "restore", f"reset: configured parameters restored for {', '.join(restored)}"
+                )
             return "idle"
 
         return self.call(fn)
 
+    def _restore_configured_params(self) -> list[str]:
+        restored = []
+        for key, params in self._configured_params.items():
+            if self.settings.modes.params(key) != params:
+                self.settings.modes.set_params(key, params)
+                restored.append(key)
+        return restored
+
     def command(self, text: str) -> str:
         def check():
-            return check_instruction(text, self.settings.grounding.instruction_max_chars)  # InstructionError -> 422
+            limit = self.settings.grounding.instruction_max_chars
+            if len(str(text)) > limit:  # as sent (the schema's maxLength), before the whitespace is tidied
+                raise InstructionError(f"the instruction has {len(str(text))} characters; the limit is {limit}")
+            return check_instruction(text, limit)  # InstructionError -> 422
 
         def fn(text):
             self._instruction = text
@@ -510,6 +632,9 @@ class MissionService(FrameSource):
 
     def lock_mode(self, mode) -> str | None:
         def check():
+            if isinstance(mode, str) and mode not in BY_KEY:  # the API takes exact keys (the schema's enum)
+                choices = f"choose one of {', '.join(KEYS)} or an index 0-{len(MODES) - 1}"
+                raise ModeError(f"unknown mode {mode!r}; {choices}")
             return None if mode is None else resolve_mode(mode).index  # ValueError -> 422
 
         def fn(index):
@@ -532,19 +657,37 @@ class MissionService(FrameSource):
                     f"known: {', '.join(type(current).model_fields)}",
                     422,
                 )
-            return type(current).model_validate({**current.model_dump(), **params})  # ranges -> ValidationError
+            # strictly, as JSON: a string is not a number and 1 is not true; ranges -> ValidationError (422)
+            merged = {**current.model_dump(mode="json"), **params}
+            return type(current).model_validate_json(json.dumps(merged), strict=True)
 
         def fn(new):
             loop = self.loop
+            t = loop.vehicle.state().t
             if enabled is not None:
                 if not enabled and sum(loop.enabled) == 1 and loop.enabled[mode.index]:
                     raise CommandError("at least one mode must stay enabled")
-                loop.enabled[mode.index] = bool(enabled)
-                loop.grounding.request_query()
+                if loop.enabled[mode.index] != bool(enabled):
+                    loop.enabled[mode.index] = bool(enabled)
+                    loop.grounding.request_query()
+                    self.modes_rev += 1
             if new is not None:
+                before = current.model_dump(mode="json")
                 self.settings.modes.set_params(mode.key, new)
-                loop.planner.refresh_mode_params()
-                loop.query_planner.refresh_mode_params()
+                try:
+                    loop.planner.refresh_mode_params()
+                    loop.query_planner.refresh_mode_params()
+                except Exception as e:  # the planner cannot take them: the flight keeps the ones it had
+                    self.settings.modes.set_params(mode.key, current)
+                    loop.planner.refresh_mode_params()
+                    loop.query_planner.refresh_mode_params()
+                    why = f"the planner refused {mode.key}'s parameters ({type(e).__name__}: {e})"
+                    raise CommandError(why, 422) from None
+                after = new.model_dump(mode="json")
+                changed = [f"{k} {before[k]} → {after[k]}" for k in after if after[k] != before.get(k)]
+                if changed:
+                    self.modes_rev += 1
+                    self.events.emit(t, "tuning", "params", f"{mode.key}: {', '.join(changed)} (applied live)")
             return self.mode_info(mode.index)
 
         return self._recorded("patch_mode", {"mode": mode.key, "enabled": enabled, "params": params}, fn, check)
@@ -571,3 +714,25 @@ class MissionService(FrameSource):
     def _require_flying(self) -> None:
         if not self.active:
             raise CommandError(f"no mission is flying (state: {self.snapshot().flight_state}); start one first")
+
+
+def _command_text(name: str, args: dict) -> str:
+    """An operator command as the event list says it: "lock high_fly", "instruction «keep left»"."""
+    if name == "instruction":
+        return f"instruction «{str(args.get('text', ''))[:120]}»"
+    if name == "lock":
+        return f"lock {args.get('mode')}"
+    if name == "patch_mode":
+        parts = [str(args.get("mode"))]
+        if args.get("enabled") is not None:
+            parts.append("on the menu" if args["enabled"] else "off the menu")
+        if args.get("params"):
+            parts.append("params " + ", ".join(f"{k}={v}" for k, v in args["params"].items()))
+        return "mode " + " ".join(parts)
+    if args:
+        return f"{name} " + ", ".join(f"{k}={v}" for k, v in args.items())
+    return name
+
+
+def _ack_text(res) -> str:
+    return res.key if isinstance(res, ModeInfo) else str(res)

@@ -14,10 +14,12 @@ from fastapi.staticfiles import StaticFiles
 
 from .. import REPO_ROOT, __version__
 from ..messages import ConsoleConfig
+from ..runtime.events import operator_client
 from .backend import ConsoleBackend
 from .deps import ConsoleOptions, Options
 from .errors import install_error_handlers
-from .routes import commands, mission, modes, replay, streams, vehicle
+from .openapi import install_live_openapi
+from .routes import commands, events, mission, modes, replay, streams, vehicle
 
 FRONTEND = REPO_ROOT / "frontend"
 
@@ -54,8 +56,10 @@ def create_app(
     )
     app.state.stopping = threading.Event()  # set when the server shuts down: streams end
     install_error_handlers(app)
-    for r in (mission, modes, commands, vehicle, streams, replay):
+    for r in (mission, modes, commands, vehicle, streams, replay, events):
         app.include_router(r.router)
+    install_live_openapi(app, service)
+    app.add_middleware(OperatorClient)
 
     @app.get("/api/console-config", response_model=ConsoleConfig, tags=["page"])
     def console_config(request: Request, options: Options):
@@ -73,3 +77,23 @@ def create_app(
     if Path(FRONTEND).is_dir():
         app.mount("/static", StaticFiles(directory=FRONTEND), name="static")
     return app
+
+
+class OperatorClient:
+    """Who sends a command, for the event list: the page says so in X-Operator; other clients are "api". Pure
+    ASGI (no task in between), so the value reaches the handler's thread."""
+
+    def __init__(self, app):
+        self.app = app
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        headers = dict(scope.get("headers") or [])
+        label = headers.get(b"x-operator", b"").decode("utf-8", "replace").strip()[:60] or "api"
+        client = scope.get("client")
+        token = operator_client.set(f"{label} @ {client[0]}" if client else label)
+        try:
+            return await self.app(scope, receive, send)
+        finally:
+            operator_client.reset(token)

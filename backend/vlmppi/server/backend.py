@@ -8,7 +8,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from ..messages import Decision, ModeInfo, ReplayState, Telemetry
+from ..messages import ConsoleEvent, Decision, ModeInfo, ReplayState, Telemetry
 
 
 @runtime_checkable
@@ -35,6 +35,13 @@ class ConsoleBackend(Protocol):
         """(seq, the latest snapshot as JSON), serialised once for every viewer."""
 
     def decisions(self) -> list[Decision]: ...
+
+    def events_since(self, after: int = 0, limit: int = 200) -> list[ConsoleEvent]:
+        """The event list's entries newer than seq ``after`` (runtime/events.py)."""
+
+    @property
+    def fault_reason(self) -> str | None:
+        """Why the mission loop stopped (flight state fault), or None: /api/health answers 503 while set."""
 
     def mode_info(self, index: int) -> ModeInfo: ...
 

@@ -26,8 +26,7 @@ def install_error_handlers(app: FastAPI) -> None:
     async def _request(request: Request, exc: RequestValidationError):
         errs = exc.errors()
         parts = []
-        for e in errs[:5]:
-            where = ".".join(str(x) for x in e.get("loc", []) if x != "body") or "body"
+        for where, e in _one_per_field(errs)[:5]:
             if e.get("type") == "json_invalid":
                 parts.append(f"the body is not valid JSON ({e.get('ctx', {}).get('error', e.get('msg'))})")
             else:
@@ -56,3 +55,24 @@ def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(TimeoutError)
     async def _timeout(request: Request, exc: TimeoutError):
         return _error(503, "the mission loop did not answer in time")
+
+
+def _one_per_field(errs: list[dict]) -> list[tuple[str, dict]]:
+    """A value that fits no branch of a union (a number, a boolean or a list) fails each branch; say it once per
+    field: the branch that got furthest into the value (a list's bad element) or, else, the first."""
+    best: dict[str, tuple[int, dict]] = {}
+    for e in errs:
+        loc = [x for x in e.get("loc", []) if x != "body"]
+        names = [str(x) for x in loc if not _is_branch(x)]
+        where = ".".join(names) or "body"
+        depth = len(loc)
+        if where not in best or depth > best[where][0]:
+            best[where] = (depth, e)
+    # a deeper error (params.bias.1) makes its field's shallower siblings (params.bias) redundant
+    keys = [k for k in best if not any(o != k and o.startswith(k + ".") for o in best)]
+    return [(k, best[k][1]) for k in keys]
+
+
+def _is_branch(x) -> bool:
+    """pydantic's name of a union branch in an error's loc: 'int', 'list[float]', 'constrained-str', ..."""
+    return isinstance(x, str) and (x in {"int", "float", "bool", "str"} or "[" in x or x.startswith("constrained"))

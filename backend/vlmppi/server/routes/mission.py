@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from fastapi import APIRouter
+from fastapi.responses import JSONResponse
 
 from ... import __version__
 from ...messages import Ack, Health, SceneInfo, StartRequest, Telemetry
@@ -13,9 +14,12 @@ from ..errors import ERRORS
 router = APIRouter(tags=["mission"])
 
 
-@router.get("/api/health", response_model=Health)
+@router.get("/api/health", response_model=Health, responses={503: {"model": Health, "description": "the loop faulted"}})
 def health(service: Backend, options: Options):
-    return Health(
+    fault = service.fault_reason
+    body = Health(
+        status="fault" if fault else "ok",
+        fault_reason=fault,
         version=__version__,
         scene=service.scene.name,
         selector=service.selector.name,
@@ -26,6 +30,9 @@ def health(service: Backend, options: Options):
         record=service.record_path,
         vehicle=service.vehicle_kind,
     )
+    if fault:  # a monitor that only reads the status code sees the fault too
+        return JSONResponse(status_code=503, content=body.model_dump(mode="json"))
+    return body
 
 
 @router.get("/api/state", response_model=Telemetry)
