@@ -59,7 +59,7 @@ def test_reads(server):
         "/api/mission/start",
         "/api/command",
         "/api/mode",
-        "/api/modes/{key}",
+        "/api/modes/left_hug",  # one PATCH path per mode, each with its parameters' schema (server/openapi.py)
         "/api/fpv.jpg",
         "/stream/fpv",
     ):

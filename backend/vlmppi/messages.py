@@ -15,13 +15,22 @@ import copy
 import json
 from typing import Annotated, Literal
 
-from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, StrictBool
+from pydantic import AllowInfNan, BaseModel, BeforeValidator, ConfigDict, Field, Strict, StrictBool
 
 Vec3 = tuple[float, float, float]
 # what a request may carry for a number: a JSON number that is finite (NaN and Infinity, which Python's JSON
 # parser accepts, are refused), never a string or a boolean
 Finite = Annotated[float, Strict(), AllowInfNan(False)]
-StrictInteger = Annotated[int, Strict()]
+
+
+def _whole(v):
+    """An integer as JSON Schema has it: 4 or 4.0, not 4.5, "4" or true."""
+    if isinstance(v, float) and v.is_integer():
+        return int(v)
+    return v
+
+
+StrictInteger = Annotated[int, BeforeValidator(_whole), Strict()]
 Position = tuple[
     Annotated[Finite, Field(ge=-1000, le=1000)],
     Annotated[Finite, Field(ge=-1000, le=1000)],
@@ -374,9 +383,11 @@ class CommandRequest(Request):
 
 
 class ModeRequest(Request):
-    mode: Annotated[str, Strict(), Field(max_length=64)] | Annotated[StrictInteger, Field(ge=0)] | None = Field(
-        description="a mode key or index to lock, or null for automatic selection"
-    )
+    mode: (
+        Annotated[str, Strict(), Field(max_length=64)]
+        | Annotated[int, Field(ge=0), BeforeValidator(_whole), Strict()]
+        | None
+    ) = Field(description="a mode key or index to lock, or null for automatic selection")
 
 
 PatchValue = StrictInteger | Finite | StrictBool | list[Finite]

@@ -709,7 +709,8 @@ class MissionService(FrameSource):
             "the console is flying live, not replaying a record (start it with `vlmppi replay FILE`)", 404
         )
 
-    replay_control = replay_state
+    def replay_control(self, action: str, t: float | None = None, speed: float | None = None):
+        return self.replay_state()
 
     def _require_flying(self) -> None:
         if not self.active:

@@ -7,6 +7,8 @@ from fastapi import FastAPI, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import ValidationError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.routing import Match
 
 from ..grounding.scheduler import InstructionError
 from ..messages import ErrorOut
@@ -38,6 +40,15 @@ def install_error_handlers(app: FastAPI) -> None:
     async def _http(request: Request, exc: HTTPException):
         return _error(exc.status_code, str(exc.detail), headers=getattr(exc, "headers", None))
 
+    @app.exception_handler(StarletteHTTPException)
+    async def _starlette(request: Request, exc: StarletteHTTPException):
+        headers = dict(getattr(exc, "headers", None) or {})
+        if exc.status_code == 405:  # every method the path has (GET and POST of /api/replay are two routes)
+            methods = [m for m in _METHODS if _routed(request, m)]
+            if methods:
+                headers["Allow"] = ", ".join(methods)
+        return _error(exc.status_code, str(exc.detail), headers=headers or None)
+
     @app.exception_handler(CommandError)
     async def _command(request: Request, exc: CommandError):
         return _error(exc.status, str(exc))
@@ -59,15 +70,16 @@ def install_error_handlers(app: FastAPI) -> None:
 
 def _one_per_field(errs: list[dict]) -> list[tuple[str, dict]]:
     """A value that fits no branch of a union (a number, a boolean or a list) fails each branch; say it once per
-    field: the branch that got furthest into the value (a list's bad element) or, else, the first."""
-    best: dict[str, tuple[int, dict]] = {}
+    field: the branch that took the value's type, else the one that got furthest into it, else the first."""
+    best: dict[str, tuple[tuple, dict]] = {}
     for e in errs:
         loc = [x for x in e.get("loc", []) if x != "body"]
         names = [str(x) for x in loc if not _is_branch(x)]
         where = ".".join(names) or "body"
-        depth = len(loc)
-        if where not in best or depth > best[where][0]:
-            best[where] = (depth, e)
+        # the branch that took the value's type and refused its value ("finite_number") says the most
+        rank = (not str(e.get("type", "")).endswith("_type"), len(loc))
+        if where not in best or rank > best[where][0]:
+            best[where] = (rank, e)
     # a deeper error (params.bias.1) makes its field's shallower siblings (params.bias) redundant
     keys = [k for k in best if not any(o != k and o.startswith(k + ".") for o in best)]
     return [(k, best[k][1]) for k in keys]
@@ -76,3 +88,11 @@ def _one_per_field(errs: list[dict]) -> list[tuple[str, dict]]:
 def _is_branch(x) -> bool:
     """pydantic's name of a union branch in an error's loc: 'int', 'list[float]', 'constrained-str', ..."""
     return isinstance(x, str) and (x in {"int", "float", "bool", "str"} or "[" in x or x.startswith("constrained"))
+
+
+_METHODS = ("GET", "HEAD", "POST", "PUT", "PATCH", "DELETE")
+
+
+def _routed(request: Request, method: str) -> bool:
+    scope = {**request.scope, "method": method}
+    return any(route.matches(scope)[0] == Match.FULL for route in request.app.router.routes)

@@ -6,8 +6,9 @@ the server accepts (schemathesis checks that it does, tests/test_schemathesis.py
 - an instruction is at most ``grounding.instruction_max_chars`` long and not only whitespace;
 - a start's scene is a bundled one;
 - each mode has its own PATCH path, ``/api/modes/<key>``, whose body holds that mode's parameters with their
-  ranges and descriptions (a JSON body cannot depend on the path's value any other way). The templated path
-  ``/api/modes/{key}`` stays for clients that build the URL; its body takes any parameter name.
+  ranges and descriptions: a body's schema cannot depend on a path parameter's value, so the route
+  ``/api/modes/{key}`` is listed once per registered key (another key answers 404);
+- take-off and the emergency stop need ``confirm: true``.
 """
 
 from __future__ import annotations
@@ -61,6 +62,13 @@ def live_limits(doc: dict, service) -> dict:
         if names:
             text.pop("maxLength", None)
             text["enum"] = names
+    for name in ("TakeoffRequest", "EmergencyStopRequest"):  # refused (422) unless confirm is true
+        model = schemas.get(name)
+        if model is not None and "confirm" in model.get("properties", {}):
+            confirm = model["properties"]["confirm"]
+            confirm.pop("default", None)
+            confirm["const"] = True
+            model["required"] = sorted({*model.get("required", []), "confirm"})
     _per_mode_paths(doc, service)
     return doc
 
@@ -102,3 +110,4 @@ def _per_mode_paths(doc: dict, service) -> None:
             },
         }
         paths[f"/api/modes/{m.key}"] = {"patch": op}
+    del paths["/api/modes/{key}"]  # what it would say of a body is said exactly, per mode, above
