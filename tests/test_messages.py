@@ -11,7 +11,7 @@ from conftest import ROOT
 from vlmppi import messages
 
 SCHEMA = json.loads((ROOT / "shared" / "api.schema.json").read_text())
-APP_JS = (ROOT / "frontend" / "app.js").read_text()
+APP_JS = "\n".join(f.read_text() for f in sorted((ROOT / "frontend").glob("*.js")))  # app.js and panels.js
 # the page's names for the messages (its header comment says the same)
 PAGE_NAMES = {
     "s": ["Telemetry"],
@@ -28,6 +28,9 @@ PAGE_NAMES = {
     "cam": ["CameraOut"],
     "sf": ["SafetyOut"],
     "lastEv": ["SafetyEventOut"],
+    "ev": ["ConsoleEvent"],
+    "sm": ["MissionSummary"],
+    "mt": ["ModeTime"],
 }
 
 

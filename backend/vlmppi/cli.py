@@ -231,7 +231,7 @@ def cmd_serve(args) -> int:
 
         bridge = ViserBridge(service, host=args.host, port=args.viser_port)
         viser_port = args.viser_port
-    app = create_app(service, host=args.host, viser_port=viser_port)
+    app = create_app(service, host=args.host, viser_port=viser_port, view3d=bridge)
     service.start_thread()
     if bridge:
         bridge.start()
@@ -311,7 +311,7 @@ def cmd_replay(args) -> int:
         from .server.viser_bridge import ViserBridge
 
         bridge = ViserBridge(service, host=args.host, port=args.viser_port)
-    app = create_app(service, host=args.host, viser_port=args.viser_port or None)
+    app = create_app(service, host=args.host, viser_port=args.viser_port or None, view3d=bridge)
     service.start_thread()
     if bridge:
         bridge.start()

@@ -361,6 +361,9 @@ class ConsoleConfig(BaseModel):
     replay: bool
     clearance_warn_m: float = Field(0.15, description="clearance below this is amber on the page (eps_nom)")
     clearance_danger_m: float = Field(0.05, description="clearance below this is red")
+    view_preset: Literal["chase", "top", "free"] | None = Field(
+        None, description="the 3D view's camera preset; None when the 3D view is off"
+    )
 
 
 # Requests: unknown fields, NaN/Infinity, strings for numbers and numbers for booleans are all a 422. The limits
@@ -415,6 +418,12 @@ class ReplayControl(Request):
     speed: Finite | None = Field(None, gt=0, le=64, description="replay speed x real time")
 
 
+class View3dRequest(Request):
+    preset: Literal["chase", "top", "free"] = Field(
+        description="chase: behind the drone, following it; top: the whole room from above; free: the mouse"
+    )
+
+
 class Ack(BaseModel):
     ok: bool = True
     message: str = ""
@@ -456,6 +465,7 @@ MESSAGES: dict[str, type[BaseModel]] = {
         CameraOut,
         TakeoffRequest,
         EmergencyStopRequest,
+        View3dRequest,
     )
 }
 

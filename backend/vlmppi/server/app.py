@@ -19,7 +19,7 @@ from .backend import ConsoleBackend
 from .deps import ConsoleOptions, Options
 from .errors import install_error_handlers
 from .openapi import install_live_openapi
-from .routes import commands, events, mission, modes, replay, streams, vehicle
+from .routes import commands, events, mission, modes, replay, streams, vehicle, view
 
 FRONTEND = REPO_ROOT / "frontend"
 
@@ -39,6 +39,7 @@ def create_app(
     viser_port: int | None = None,
     token: str | None = None,
     telemetry_hz: float = 25.0,
+    view3d=None,
 ) -> FastAPI:
     if not isinstance(service, ConsoleBackend):
         raise TypeError(f"{type(service).__name__} is not a ConsoleBackend")
@@ -55,8 +56,9 @@ def create_app(
         telemetry_hz=telemetry_hz,
     )
     app.state.stopping = threading.Event()  # set when the server shuts down: streams end
+    app.state.view3d = view3d  # the viser bridge (server/viser_bridge.py), None when the 3D view is off
     install_error_handlers(app)
-    for r in (mission, modes, commands, vehicle, streams, replay, events):
+    for r in (mission, modes, commands, vehicle, streams, replay, events, view):
         app.include_router(r.router)
     install_live_openapi(app, service)
     app.add_middleware(OperatorClient)
@@ -68,6 +70,8 @@ def create_app(
             viser_url=f"http://{host}:{options.viser_port}" if options.viser_port else None,
             control_requires_token=options.need_token,
             replay=service.is_replay,
+            clearance_warn_m=service.settings.planning.collision.eps_nom_m,  # the nominal margin
+            view_preset=None if view3d is None else view3d.preset,
         )
 
     @app.get("/", include_in_schema=False)

@@ -1,6 +1,11 @@
 """The 3D view in viser: the scene's obstacles, the drone, every mode's candidate in its colour (the
 flown one thicker), the flown trail, start and goal, and the FPV frustum. It reads the service's
-telemetry only; it never touches the loop."""
+telemetry only; it never touches the loop.
+
+Sized for the console's panel: viser's own control panel starts minimised, lines are as thick in pixels at any
+zoom, and the camera has presets (``set_preset``, POST /api/view3d): ``chase`` follows behind the drone,
+``top`` shows the whole room from above with the mission running up the screen, ``free`` leaves the camera to
+the mouse."""
 
 from __future__ import annotations
 
@@ -15,6 +20,9 @@ from ..world.geometry import drawable, quat_wxyz, yaw_matrix
 from ..world.scene import Scene
 
 log = logging.getLogger(__name__)
+
+PRESETS = ("chase", "top", "free")
+CHASE_BACK_M, CHASE_UP_M, CHASE_AHEAD_M = 1.8, 0.9, 1.5  # behind and above the drone, looking past it
 
 
 def add_scene(server, scene: Scene, root: str = "/scene") -> None:
@@ -58,13 +66,11 @@ class ViserBridge:
 
         self.service = service
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
-        self.server.gui.configure_theme(
-            control_layout="collapsible",
-            control_width="small",
-            dark_mode=True,
-            show_logo=False,
-            show_share_button=False,
-        )
+        self.server.gui.configure_theme(control_width="small", dark_mode=True, show_logo=False, show_share_button=False)
+        self.server.gui.main_panel.minimize()  # the console's panel is small: the view gets all of it
+        self.preset = "chase"
+        self._yaw_seen: float | None = None  # the chase camera's heading, smoothed
+        self.server.on_client_connect(self._place_new_client)
         self.rate_hz = rate_hz
         self._scene_name = None
         self._stop = threading.Event()
@@ -89,15 +95,15 @@ class ViserBridge:
             "/mission/goal", radius=0.12, color=(230, 60, 50), position=tuple(map(float, sc.mission.goal))
         )
         self._scene_name = sc.name
-        # look at the mission from behind and above the start
+        # the chase view of the drone at the start, inside the room
         m = sc.mission
-        back = m.start - 3.0 * m.n_long + np.array([0.0, 0.0, 4.0]) - 2.0 * m.n_lat
+        back = m.start - CHASE_BACK_M * m.n_long + np.array([0.0, 0.0, CHASE_UP_M])
         ic = self.server.initial_camera
         ic.position = tuple(map(float, back))
-        ic.look_at = tuple(map(float, 0.5 * (m.start + m.goal)))
+        ic.look_at = tuple(map(float, m.start + CHASE_AHEAD_M * m.n_long))
         ic.up = (0.0, 0.0, 1.0)
-        self.drone = api.add_frame("/drone", axes_length=0.25, axes_radius=0.012)
-        api.add_box("/drone/body", color=(220, 60, 30), dimensions=(0.2, 0.2, 0.05))
+        self.drone = api.add_frame("/drone", axes_length=0.35, axes_radius=0.02)
+        api.add_box("/drone/body", color=(255, 90, 40), dimensions=(0.34, 0.34, 0.08))
         cam = self.service.camera
         fov = 2 * np.arctan(0.5 * cam.height / cam.fy)
         # the frustum looks down its +z: the camera's optical frame in the body frame
@@ -138,11 +144,63 @@ class ViserBridge:
                 continue
             segs = np.stack([pts[:-1], pts[1:]], axis=1)  # (M-1, 2, 3): one batched line-segment call each
             flown = c.index == snap.mode_index
-            colour = hex_rgb(c.colour) if c.feasible and c.enabled else (120, 120, 120)
-            api.add_line_segments(f"/candidates/{c.key}", points=segs, colors=colour, thickness=0.05 if flown else 0.02)
+            ok = c.feasible and c.enabled
+            colour = hex_rgb(c.colour) if ok else (120, 120, 120)
+            width_px = 6.0 if flown else 3.0 if ok else 1.5  # pixels: readable however far the camera is
+            api.add_line_segments(
+                f"/candidates/{c.key}", points=segs, colors=colour, thickness=width_px, thickness_units="screen"
+            )
         trail = self.service.trail()
         if len(trail) >= 2:
             t = trail[:: max(1, len(trail) // 400)].astype(np.float32)
-            api.add_line_segments(
-                "/trail", points=np.stack([t[:-1], t[1:]], axis=1), colors=(30, 30, 30), thickness=0.015
+            api.add_line_segments(  # light on the dark background
+                "/trail",
+                points=np.stack([t[:-1], t[1:]], axis=1),
+                colors=(235, 235, 235),
+                thickness=2.5,
+                thickness_units="screen",
             )
+        if self.preset == "chase":
+            self._chase(np.asarray(p, float), yaw)
+
+    # --- the camera presets -----------------------------------------------------------------------------
+
+    def set_preset(self, preset: str) -> None:
+        if preset not in PRESETS:
+            raise ValueError(f"unknown 3D view preset {preset!r}; one of {', '.join(PRESETS)}")
+        self.preset = preset
+        if preset == "top":
+            for client in self.server.get_clients().values():
+                self._top(client)
+
+    def _place_new_client(self, client) -> None:
+        if self.preset == "top":
+            self._top(client)
+
+    def _chase(self, p: np.ndarray, yaw: float) -> None:
+        """Behind the drone along its heading (smoothed, so a yaw wobble does not shake the view)."""
+        if self._yaw_seen is None:
+            self._yaw_seen = yaw
+        d = (yaw - self._yaw_seen + np.pi) % (2 * np.pi) - np.pi
+        self._yaw_seen += 0.25 * d
+        fwd = np.array([np.cos(self._yaw_seen), np.sin(self._yaw_seen), 0.0])
+        eye = p - CHASE_BACK_M * fwd + np.array([0.0, 0.0, CHASE_UP_M])
+        target = p + CHASE_AHEAD_M * fwd
+        for client in self.server.get_clients().values():
+            with client.atomic():
+                client.camera.up_direction = (0.0, 0.0, 1.0)
+                client.camera.position = tuple(map(float, eye))
+                client.camera.look_at = tuple(map(float, target))
+
+    def _top(self, client) -> None:
+        """The whole room from above, the mission's start at the bottom of the screen and its goal at the top."""
+        sc = self.service.scene
+        lo, hi = (np.asarray(b, float) for b in sc.bounds())
+        centre = 0.5 * (lo + hi)
+        span = float(max(hi[0] - lo[0], hi[1] - lo[1]))
+        # steep rather than straight down: z stays up (the mouse orbits as usual) and the mission runs up the screen
+        eye = np.array([centre[0], centre[1], hi[2] + 1.1 * span]) - 0.3 * span * sc.mission.n_long
+        with client.atomic():
+            client.camera.up_direction = (0.0, 0.0, 1.0)
+            client.camera.position = tuple(map(float, eye))
+            client.camera.look_at = (float(centre[0]), float(centre[1]), float(lo[2]))
