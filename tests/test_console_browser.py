@@ -65,6 +65,7 @@ def test_the_console_page_in_chromium(tmp_path):
         expect(page.locator('.mode-btn[data-mode="high_fly"]')).to_have_class("mode-btn active locked")
         time.sleep(1.5)
         page.screenshot(path=str(OUT / "console.png"), full_page=True)
+        page.click("#tab-decisions")  # the decision log shares its panel with the event list
         rows = page.locator("#decisions tbody tr")
         expect(rows.first).to_be_visible(timeout=5000)
 
