@@ -162,6 +162,9 @@ function update(s) {
     const c = s.candidates.find((c) => c.key === b.dataset.mode);
     b.classList.toggle("disabled-mode", !!c && !c.enabled);
     b.classList.toggle("stalled-mode", !!c && !!c.stalled);  // like infeasible: not offered to the selector
+    const fb = s.route_fallbacks && s.route_fallbacks[b.dataset.mode];
+    const m = modes.find((m) => m.key === b.dataset.mode);
+    if (!replay) b.title = c && c.stalled ? "stalled: no progress, recovering" : (fb ? "route fallback: " + fb : (m ? m.description : ""));
   }
   $("auto").classList.toggle("active", s.mode_source !== "lock");
   $("fault-banner").hidden = s.flight_state !== "fault";

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import Settings
-from ..modes import BY_KEY, MODES
+from ..modes import BY_KEY, KEYS, MODES
 from ..world.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -134,7 +134,11 @@ def run_trials(
 ) -> list[Trial]:
     from ..runtime.flight import world_for
 
-    world_for(scene, settings)  # build and cache the ESDF once, before the workers start
+    esdf = world_for(scene, settings)  # build and cache the ESDF once, before the workers start
+    if settings.planning.routes.enabled:  # and the modes' routes
+        from ..planning.routes import mode_routes
+
+        mode_routes(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, list(KEYS))
     modes = modes or [m.key for m in MODES]
     if suite == "language":
         missing = [k for k in modes if not instructions_for(k)]

@@ -136,7 +136,7 @@ class GroundingScheduler:
             self._instruction_changed = False
             self._settled = False
         available = candidates.available
-        prompt = selection_prompt(instruction, available)
+        prompt = selection_prompt(instruction, available, getattr(candidates, "notes", None))
         overlay = jpeg = None
         if image is not None:
             cand = {k: candidates.states[k, :, 0:3] for k in range(len(candidates.states))}

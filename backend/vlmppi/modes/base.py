@@ -102,6 +102,12 @@ class Mode:
         fades out near the goal, and a faded reward would wall the goal off. MPPI's weights ignore it."""
         return 0.0
 
+    def route_altitude(self, p: ModeParams, z_floor: float) -> float | None:
+        """The altitude this mode's global route prefers (planning/routes.py), given the floor's height under
+        the start; None keeps the start-goal line's height. A mode that flies at its own height (low_fly)
+        says so here, or its cost-to-go would pull it back to the line's."""
+        return None
+
     def guide_terms(self, p: ModeParams, ctx: GuideContext) -> GuideTerms:
         """The default: the whole ``guide_cost`` on this mode's rows."""
 

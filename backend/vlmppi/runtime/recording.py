@@ -338,6 +338,7 @@ class FlightRecorder:
             t=round(float(t), 4),
             modes=[int(k) for k in plan.modes],
             feasible=[bool(x) for x in plan.feasible],
+            stalled=[bool(x) for x in (plan.stalled if plan.stalled is not None else plan.feasible * False)],
             enabled=[bool(x) for x in enabled],
             min_gap=np.round(plan.min_gap, 3).tolist(),
             selected=int(selected),
@@ -347,7 +348,7 @@ class FlightRecorder:
         self._log("/plan", message.model_dump_json(warnings=False), t)
         lines = []
         for row, k in enumerate(plan.modes):
-            ok = bool(plan.feasible[row]) and enabled[k]
+            ok = bool(plan.feasible[row]) and enabled[k] and not (plan.stalled is not None and plan.stalled[row])
             lines.append(
                 fm.LinePrimitive(
                     type=fm.LinePrimitiveLineType.LineStrip,
@@ -432,8 +433,9 @@ class FlightRecorder:
         )
 
     @_safe
-    def log_event(self, t: float, text: str, warn: bool = False) -> None:
-        """A line in /log from outside the recorder's own channels (a fault of the loop)."""
+    def event(self, t: float, text: str, warn: bool = False) -> None:
+        """A line in /log from outside the recorder's own channels: a planner event (a stall, a recovery, a route
+        fallback), a fault of the loop."""
         self._event(t, text, warn)
 
     def _event(self, t: float, text: str, warn: bool = False) -> None:

@@ -152,7 +152,7 @@ class MissionService(FrameSource):
             grounding=grounding,
             query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919),
             camera=self.stream,
-            events=self.events,
+            event_log=self.events,
         )
         if keep_menu and old is not None and len(old.enabled) == len(self.loop.enabled):
             self.loop.enabled = list(old.enabled)
@@ -295,7 +295,8 @@ class MissionService(FrameSource):
         if plan is not None:
             for row, k in enumerate(plan.modes):
                 cands[k] = plan.states[row, :, 0:3]
-                feas[k] = bool(plan.feasible[row]) and (loop.enabled[k] or k == loop.mode)  # the flown one shows
+                offered = loop.enabled[k] and not loop.watch.stalled[row]
+                feas[k] = bool(plan.feasible[row]) and (offered or k == loop.mode)  # the flown one always shows
         overlay = fpv_overlay(
             image, cands, feas, st.R, st.p, self.camera, self.settings.camera.line_width_px, highlight=loop.mode
         )
@@ -346,7 +347,7 @@ class MissionService(FrameSource):
             self.selector.name,
             self.selector.reads_image,
             g.decisions[-1] if g.decisions else None,
-            [] if plan is None else candidates_out(plan.modes, plan.states, plan.feasible, loop.enabled),
+            [] if plan is None else candidates_out(plan.modes, plan.states, plan.feasible, loop.enabled, plan.stalled),
             self._frame_id,
         ).model_copy(
             update={
@@ -585,7 +586,9 @@ class MissionService(FrameSource):
                     self.loop.outcome = "landed"
                 return "landing"
             self._require_flying()
-            self.loop.land(self.loop.vehicle.state())
+            refused = self.loop.land(self.loop.vehicle.state())
+            if refused:
+                raise CommandError(f"land refused: {refused}; the drone holds")
             return self.loop.flight_state
 
         return self._recorded("land", {}, fn)

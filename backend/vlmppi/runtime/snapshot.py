@@ -28,9 +28,10 @@ def mode_out(settings, index: int, enabled: bool) -> ModeInfo:
     )
 
 
-def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> list[Candidate]:
+def candidates_out(modes: list[int], states, feasible, enabled: list[bool], stalled=None) -> list[Candidate]:
     """Each mode's optimal trajectory for the page and the 3D view (every second waypoint is enough)."""
     out = []
+    stalled = [False] * len(modes) if stalled is None else stalled
     for row, k in enumerate(modes):
         pts = np.asarray(states[row])[::2, 0:3]
         out.append(
@@ -40,6 +41,7 @@ def candidates_out(modes: list[int], states, feasible, enabled: list[bool]) -> l
                 colour=MODES[k].colour,
                 feasible=bool(feasible[row]),
                 enabled=bool(enabled[k]),
+                stalled=bool(stalled[row]),
                 points=np.round(pts, 3).tolist(),
             )
         )
