@@ -161,6 +161,11 @@ def test_the_progress_watch_reports_a_stall_and_recovers(quiet, tmp_path):
     assert loop.outcome == "goal"
     kinds = [e["kind"] for e in loop.events if e["mode"] == "safe_center"]
     assert "stall" in kinds and "recovered" in kinds and seen_stalled and seen_recovering
+    # the same events are in the console's one event list (source planner; the page's #events), a stall a warning
+    listed = [
+        (e.kind, e.level) for e in loop.event_log.since(0, 500) if e.source == "planner" and "safe_center" in e.text
+    ]
+    assert ("stall", "warning") in listed and ("recovered", "info") in listed
 
 
 def test_generated_rooms_are_seeded_and_varied():
