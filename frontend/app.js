@@ -174,7 +174,7 @@ function update(s) {
   if (s.events_seq > eventsSeq) refreshEvents();
   showSummary(s.summary);
   updateVehicle(s);
-  if (replay) { updateReplay(s.replay); return; }
+  if (replay) { updateReplay(s.replay, true); return; }
   const flying = !ENDED.includes(s.flight_state);
   $("start").disabled = flying;
   $("resume").disabled = s.flight_state !== "holding";
@@ -279,12 +279,17 @@ async function replayControl(body) {
   } catch (e) { toast($("replay-play"), "server unreachable: " + e, false); return null; }
   const data = await r.json().catch(() => ({}));
   if (!r.ok) { toast($("replay-play"), data.detail || ("error " + r.status), false); return null; }
+  replayAnswered = Date.now();
   updateReplay(data);
   return data;
 }
 
-function updateReplay(rp) {
+let replayAnswered = 0;
+
+function updateReplay(rp, fromTelemetry = false) {
   if (!rp) return;
+  // a snapshot sent before the server answered Play/Pause must not undo what the answer showed
+  if (fromTelemetry && Date.now() - replayAnswered < 1000) return;
   $("replay-play").textContent = rp.playing ? "Pause" : "Play";
   const scrub = $("replay-scrub");
   scrub.max = rp.duration_s;
@@ -297,7 +302,12 @@ function connect() {
   const ws = new WebSocket(`${proto}://${location.host}/ws/telemetry`);
   const conn = $("connection");
   ws.onopen = () => { conn.dataset.connected = "true"; conn.querySelector("b").textContent = "connected"; };
-  ws.onmessage = (e) => update(JSON.parse(e.data));
+  // only the newest snapshot is drawn: a page on a busy CPU skips stale ones instead of falling behind
+  let newest = null;
+  ws.onmessage = (e) => {
+    if (newest === null) setTimeout(() => { const text = newest; newest = null; update(JSON.parse(text)); }, 0);
+    newest = e.data;
+  };
   ws.onclose = () => {
     conn.dataset.connected = "false";
     conn.querySelector("b").textContent = "server gone — reconnecting…";

@@ -104,6 +104,7 @@ class MissionLoop:
         if self.grounding is not None:
             self.mode_reason = "the default mode until the selector's first answer"
         self.fault_reason: str | None = None
+        self._last_answer: tuple | None = None  # (outcome, key, locked) of the selector's last answer
         self._rtf_window: deque = deque()  # (wall monotonic, sim t) at PID ticks: the real-time factor
         self.safety = self.vehicle if hasattr(self.vehicle, "assess") else None  # vehicle/safety.py
         self._camera_stale = False
@@ -273,7 +274,12 @@ class MissionLoop:
             self._query(st)
 
     def _answered(self, st: VehicleState, d) -> None:
-        """The selector's answer in the event list, with what it means for the flight."""
+        """The selector's answer in the event list, with what it means for the flight. A re-query that gives the
+        same answer as the last is not listed again (every answer is in the decision log and the record)."""
+        same = (d.outcome, d.key, self.locked) == self._last_answer
+        self._last_answer = (d.outcome, d.key, self.locked)
+        if d.outcome == "ok" and same:
+            return
         if d.outcome == "ok":
             lock = f" (not flown: {MODES[self.mode].key} is locked)" if self.locked else ""
             self.event_log.emit(st.t, "selector", "answer", f"selector chose {d.key}{lock}: {d.reason}")
