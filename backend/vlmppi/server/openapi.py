@@ -1,6 +1,6 @@
 """The OpenAPI document with the limits of the console that runs: what the models cannot know when they are
 declared (messages.py) is filled in here from the running service, so that /openapi.json states exactly what
-the server accepts (schemathesis checks that it does, tests/test_schemathesis.py).
+the server accepts (tests/test_api_limits.py probes every limit and runs schemathesis on it).
 
 - a mode lock takes a registered key (an enum, plug-ins included) or an index 0..n-1;
 - an instruction is at most ``grounding.instruction_max_chars`` long and not only whitespace;
