@@ -46,6 +46,10 @@ from .vehicles import is_real, make_camera, make_vehicle, with_start
 
 log = logging.getLogger(__name__)
 
+# Start and Reset rebuild the flight (world, planners and their route tables): seconds on a busy machine, more
+# than a command's usual 10 s; a command that times out still runs later, so the answer must wait for it
+BUILD_TIMEOUT_S = 120.0
+
 
 class CommandError(ValueError):
     """A command refused with a message for the operator (the API answers 4xx)."""
@@ -409,7 +413,7 @@ class MissionService(FrameSource):
             text = f"{what} refused: {message}"
         self.events.emit(t, "operator", name, text, "info" if ok else "warning", who)
 
-    def _recorded(self, name: str, args: dict, fn, check=None):
+    def _recorded(self, name: str, args: dict, fn, check=None, timeout: float = 10.0):
         """Run command ``fn`` on the loop thread and put it in the flight record, refused or not.
         ``check`` validates first, off the loop thread; what it returns is passed to ``fn``."""
         who = operator_client.get()
@@ -432,7 +436,7 @@ class MissionService(FrameSource):
             self._note(name, args, True, "" if res is None else _ack_text(res), who)
             return res
 
-        return self.call(body)
+        return self.call(body, timeout=timeout)
 
     # --- commands (API threads) ---------------------------------------------------------------------
 
@@ -474,7 +478,8 @@ class MissionService(FrameSource):
             return "waiting" if self.loop.grounding.instruction else "flying"
 
         args = {k: v for k, v in (("scene", scene), ("start", start), ("goal", goal)) if v is not None}
-        return self._recorded("start", {k: list(v) if isinstance(v, tuple) else v for k, v in args.items()}, fn, check)
+        args = {k: list(v) if isinstance(v, tuple) else v for k, v in args.items()}
+        return self._recorded("start", args, fn, check, timeout=BUILD_TIMEOUT_S)
 
     def _start_real(self, scene: Scene) -> None:
         """A real vehicle's mission starts where it flies now, in offboard: armed and in the air first."""
@@ -607,7 +612,7 @@ class MissionService(FrameSource):
                 )
             return "idle"
 
-        return self.call(fn)
+        return self.call(fn, timeout=BUILD_TIMEOUT_S)
 
     def _restore_configured_params(self) -> list[str]:
         restored = []
