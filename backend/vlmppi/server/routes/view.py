@@ -11,7 +11,7 @@ from ..errors import ERRORS
 router = APIRouter(tags=["page"])
 
 
-@router.post("/api/view3d", response_model=Ack, responses={404: ERRORS[404], 422: ERRORS[422]})
+@router.post("/api/view3d", response_model=Ack, responses={s: ERRORS[s] for s in (400, 404, 422)})
 def view3d(req: View3dRequest, request: Request):
     bridge = request.app.state.view3d
     if bridge is None:
