@@ -70,6 +70,8 @@ class ViserBridge:
         self.server.gui.main_panel.minimize()  # the console's panel is small: the view gets all of it
         self.preset = "chase"
         self._yaw_seen: float | None = None  # the chase camera's heading, smoothed
+        self._chase_at: np.ndarray | None = None  # where the drone was when the chase camera last moved
+        self._new_clients = False
         self.server.on_client_connect(self._place_new_client)
         self.rate_hz = rate_hz
         self._scene_name = None
@@ -169,11 +171,13 @@ class ViserBridge:
         if preset not in PRESETS:
             raise ValueError(f"unknown 3D view preset {preset!r}; one of {', '.join(PRESETS)}")
         self.preset = preset
+        self._chase_at = None
         if preset == "top":
             for client in self.server.get_clients().values():
                 self._top(client)
 
     def _place_new_client(self, client) -> None:
+        self._new_clients = True  # the chase camera places it at the next update
         if self.preset == "top":
             self._top(client)
 
@@ -182,6 +186,10 @@ class ViserBridge:
         if self._yaw_seen is None:
             self._yaw_seen = yaw
         d = (yaw - self._yaw_seen + np.pi) % (2 * np.pi) - np.pi
+        last = self._chase_at
+        if last is not None and np.linalg.norm(p - last) < 0.01 and abs(d) < 0.01 and not self._new_clients:
+            return  # nothing moved: the viewers' cameras stay, and their browsers need not redraw
+        self._chase_at, self._new_clients = p.copy(), False
         self._yaw_seen += 0.25 * d
         fwd = np.array([np.cos(self._yaw_seen), np.sin(self._yaw_seen), 0.0])
         eye = p - CHASE_BACK_M * fwd + np.array([0.0, 0.0, CHASE_UP_M])
