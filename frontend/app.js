@@ -281,6 +281,10 @@ async function replayControl(body) {
   if (!r.ok) { toast($("replay-play"), data.detail || ("error " + r.status), false); return null; }
   replayAnswered = Date.now();
   updateReplay(data);
+  // then the server's state once more, after the guard below: a replay that ended meanwhile sends no new snapshot
+  setTimeout(async () => {
+    try { const rp = await (await fetch("/api/replay")).json(); if (rp && rp.file) updateReplay(rp); } catch (e) { /* banner */ }
+  }, 1100);
   return data;
 }
 

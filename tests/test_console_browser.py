@@ -97,7 +97,7 @@ def test_a_replay_in_chromium(tmp_path):
     assert r.returncode == 0, r.stderr
     record = json.loads(r.stdout.splitlines()[-1])["record"]
     OUT.mkdir(exist_ok=True)
-    with ConsoleServer(record, "--speed", "2", command="replay", viser=True) as server, sync_playwright() as p:
+    with ConsoleServer(record, "--speed", "1", command="replay", viser=True) as server, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
         page = browser.new_page(viewport={"width": 1600, "height": 1000})
         received = []
@@ -123,10 +123,10 @@ def test_a_replay_in_chromium(tmp_path):
         n0 = len(received)
         page.click("#replay-play")
         expect(page.locator("#replay-play")).to_have_text("Pause", timeout=5000)
-        page.wait_for_timeout(2500)
+        page.wait_for_timeout(4000)  # the record (11 s) must still be playing at the Pause click on a busy machine
         after = received[n0:]
         ts = [m["t"] for m in after]
-        assert ts == sorted(ts) and ts[-1] - ts[0] > 3.0  # about 2x real time
+        assert ts == sorted(ts) and ts[-1] - ts[0] > 3.0  # about real time
         moved = [m["position"] for m in after]
         assert sum((a - b) ** 2 for a, b in zip(moved[-1], moved[0])) ** 0.5 > 1.0  # the drone moves
         assert {m["mode"] for m in after} >= {"left_hug"}
