@@ -20,6 +20,11 @@ class RightHug(HugMode):
     colour = "#ff00ff"
     colour_name = "magenta"
     description = "keeps to the right side, following the right wall"
-    phrases = ("fly along the right wall", "keep to the right side", "stay on the right")
+    phrases = (
+        "keep to the right side and follow the right wall",
+        "fly along the right-hand wall of the room",
+        "pass the obstacles on their right",
+    )
+    selector_hints = (("side", -1.0), ("wall", 0.6))
     Params = RightHugParams
     side = -1.0

@@ -329,6 +329,8 @@ class MissionLoop:
                 self.safety.note(st.t, "camera", why)
         return None if stale else frame
 
+    _objects: tuple | None = None  # the loaded scene's named things (the selector's "over the table"), read once
+
     def _query(self, st: VehicleState) -> None:
         g = self.grounding
         frame = None
@@ -337,17 +339,22 @@ class MissionLoop:
             if frame is None:
                 return  # still due: asked at the first plan tick with a fresh frame
         L = g.latency_estimate_s
-        if self.flight_state in ("waiting", "holding"):
+        at_rest = self.flight_state in ("waiting", "holding")
+        if at_rest:
             x_pred = np.concatenate([self.hold_point, [0.0, 0.0, 0.0], [self._hold_yaw]])
         else:
             x_pred = self.reference().sample(st.t + L)  # along the trajectory being flown
         qp = self.query_planner
         qp.U = self.planner.U.clone()
-        qp.shift(L)
+        if not at_rest:  # hovering, the plan L seconds on starts where this one does: no shift
+            qp.shift(L)
         for _ in range(self.settings.grounding.query_iterations):
             cand = qp.step(x_pred)
         from ..grounding.selectors.base import Candidates
+        from ..grounding.selectors.geometry import scene_objects
 
+        if self._objects is None:
+            self._objects = scene_objects(self.scene)
         m = self.scene.mission
         candidates = Candidates(
             states=cand.states,
@@ -356,18 +363,21 @@ class MissionLoop:
             mission_start=m.start,
             n_lat=m.n_lat,
             n_long=m.n_long,
+            objects=self._objects,
             notes={  # the menu says which modes fly a fallback route here, and why
                 k: f"route fallback: {r['reason']}"
                 for k, r in zip(self.planner.modes, self.route_info())
                 if r["fallback"]
             },
         )
-        image = None
+        image = depth = None
         if frame is not None:
-            image = frame.image
+            image = frame.image  # a streamed camera has no depth: the lines are drawn unhidden
         elif (g.selector.reads_image or g.always_render) and hasattr(self.vehicle, "render_fpv"):
             image = self.vehicle.render_fpv()
-        d = g.query(st.t, candidates, image, st.R, st.p, x_pred, self.mode)
+            if self.settings.camera.occlusion and hasattr(self.vehicle, "render_fpv_depth"):
+                depth = self.vehicle.render_fpv_depth()
+        d = g.query(st.t, candidates, image, st.R, st.p, x_pred, self.mode, depth=depth)
         extra = None if frame is None else {"camera": self.camera.source, "frame_age_s": round(frame.age_s, 3)}
         self.recorder.query(d, g.last_frame, extra)
 
