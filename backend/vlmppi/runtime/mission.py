@@ -7,6 +7,8 @@ is due. The planner always plans every registered mode; the tracker follows the 
 from __future__ import annotations
 
 import math
+import time
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +24,7 @@ from ..world.esdf import Esdf
 from ..world.landing import landing_reference, plan_landing
 from ..world.scene import Scene
 from .clock import SimClock
+from .events import EventLog
 from .recording import NullRecorder
 
 
@@ -68,6 +71,9 @@ class MissionLoop:
     instructions: list = field(default_factory=list)  # [(t, text)] given to the selector at sim time t
     recorder: object = field(default_factory=NullRecorder)  # the flight record (runtime/recording.py)
     camera: object | None = None  # a streamed camera (grounding/stream.py); None: the vehicle renders its FPV
+    # the console's one event list (the service passes its own): selector answers, safety actions, planner
+    # stalls and recoveries, a fault
+    event_log: EventLog = field(default_factory=EventLog)
 
     def __post_init__(self):
         s = self.settings
@@ -94,12 +100,18 @@ class MissionLoop:
         self.enabled = [True] * len(MODES)  # modes on the selector's menu
         self.land_z = float(self.scene.bounds()[0][2]) + 0.15
         self.timeline: list[dict] = [{"t": 0.0, "key": MODES[self.mode].key, "source": self.mode_source}]
+        self.mode_reason = "fly --mode: the mode given"
+        if self.grounding is not None:
+            self.mode_reason = "the default mode until the selector's first answer"
+        self.fault_reason: str | None = None
+        self._last_answer: tuple | None = None  # (outcome, key, locked) of the selector's last answer
+        self._rtf_window: deque = deque()  # (wall monotonic, sim t) at PID ticks: the real-time factor
         self.safety = self.vehicle if hasattr(self.vehicle, "assess") else None  # vehicle/safety.py
         self._camera_stale = False
         # the progress watch (planning/progress.py): stalls and recoveries, and the flown mode's recovery
         pc = s.planning
         self.watch = ProgressWatch(self.planner.modes, pc.stall_s, pc.stall_progress_m, s.mission.goal_radius_m + 0.3)
-        self.events: list[dict] = []
+        self.events: list[dict] = []  # this flight's planner events (its result's; each is in event_log too)
         self.recovery: dict | None = None  # {row, t0, reference} while the flown mode recovers
         self._routes_noted = False
         self.landing: Reference | None = None  # the descent (world/landing.py) while landing
@@ -127,8 +139,10 @@ class MissionLoop:
         return [] if rt is None else [r.info() for r in rt.routes]
 
     def _event(self, t: float, kind: str, mode: str, message: str, warn: bool) -> None:
+        """A planner event: in the flight's result (eval counts them), its record (/log) and the event list."""
         self.events.append({"t": round(t, 3), "kind": kind, "mode": mode, "message": message})
         self.recorder.event(t, message, warn=warn)
+        self.event_log.emit(t, "planner", kind, message, "warning" if warn else "info")
 
     def _watch(self, st: VehicleState) -> None:
         """Stalls and recoveries; a stalled mode's nominal restarts, the flown one descends its cost-to-go."""
@@ -159,10 +173,32 @@ class MissionLoop:
 
     # --- mode changes -------------------------------------------------------------------------------
 
-    def set_mode(self, index: int, source: str, t: float) -> None:
+    def set_mode(self, index: int, source: str, t: float, reason: str = "") -> None:
         if index != self.mode or source != self.mode_source:
             self.timeline.append({"t": round(t, 3), "key": MODES[index].key, "source": source})
         self.mode, self.mode_source = index, source
+        self.mode_reason = reason[:300]
+
+    def fault(self, why: str) -> None:
+        """The loop failed (an exception in a tick): the flight ends with outcome ``fault`` and the vehicle holds.
+        A real vehicle goes into its autopilot's own hold; the sim is simply no longer stepped, so the drone stays
+        exactly where it is. Never raises: it runs when something is already broken."""
+        self.fault_reason = why[:500]
+        self.outcome = "fault"
+        self._rtf_window.clear()
+        try:
+            if hasattr(getattr(self.vehicle, "vehicle", self.vehicle), "arm"):  # an autopilot under the safety layer
+                self.vehicle.hold()
+            else:
+                self.vehicle.command(np.zeros(3), 0.0)
+        except Exception as e:
+            self.fault_reason += f"; the vehicle's hold failed too ({type(e).__name__}: {e})"
+        try:
+            t = self.vehicle.state().t
+        except Exception:
+            t = self.step_count * self.dt_phys
+        self.event_log.emit(t, "loop", "fault", f"mission loop fault, the vehicle holds: {self.fault_reason}", "error")
+        self.recorder.event(t, f"fault: {self.fault_reason}", warn=True)
 
     def hold(self, st: VehicleState, why: str, kind: str = "selector", at: np.ndarray | None = None) -> None:
         if self.flight_state not in ("holding", "landing", "landed"):
@@ -206,11 +242,11 @@ class MissionLoop:
         if index is None:
             self.locked = False
             if self.grounding is not None:
-                self.mode_source = "selector"
+                self.set_mode(self.mode, "selector", t, "Auto: the selector chooses again (asked now)")
                 self.grounding.request_query()
         else:
             self.locked = True
-            self.set_mode(index, "lock", t)
+            self.set_mode(index, "lock", t, f"locked by the operator at t = {t:.1f} s")
             if self.flight_state == "waiting":
                 self.resume()
 
@@ -219,21 +255,55 @@ class MissionLoop:
         d = g.poll(st.t)
         if d is not None:
             self.recorder.answer(d)
+            self._answered(st, d)
             if d.outcome == "ok":
                 if not self.locked:
-                    self.set_mode(d.index, "selector", st.t)
+                    self.set_mode(d.index, "selector", st.t, f"selector: {d.reason}")
                 if self.flight_state == "waiting" or (self.flight_state == "holding" and self.hold_kind == "selector"):
+                    self.resume()
+            elif d.outcome == "no_match":
+                # answered once (the scheduler asks again only for a new instruction or menu): the drone flies on
+                if not self.locked:
+                    why = f"no mode fits the instruction: keeps {MODES[self.mode].key} ({d.reason})"
+                    self.set_mode(self.mode, "fallback", st.t, why)
+                if self.flight_state == "waiting":
                     self.resume()
             elif g.holding:
                 self.hold(st, f"{g.failures_in_row} selector failures in a row, last: {d.outcome}: {d.reason}"[:300])
         if g.due(st.t):
             self._query(st)
 
+    def _answered(self, st: VehicleState, d) -> None:
+        """The selector's answer in the event list, with what it means for the flight. A re-query that gives the
+        same answer as the last is not listed again (every answer is in the decision log and the record)."""
+        same = (d.outcome, d.key, self.locked) == self._last_answer
+        self._last_answer = (d.outcome, d.key, self.locked)
+        if d.outcome == "ok" and same:
+            return
+        if d.outcome == "ok":
+            lock = f" (not flown: {MODES[self.mode].key} is locked)" if self.locked else ""
+            self.event_log.emit(st.t, "selector", "answer", f"selector chose {d.key}{lock}: {d.reason}")
+        elif d.outcome == "no_match":
+            self.event_log.emit(
+                st.t,
+                "selector",
+                "no_match",
+                f"no mode fits «{d.instruction[:120]}»: {d.reason}; the drone keeps flying {MODES[self.mode].key} "
+                "(the selector is asked again when the instruction changes)",
+                "warning",
+            )
+        else:
+            self.event_log.emit(
+                st.t, "selector", d.outcome, f"selector failed ({d.outcome}): {d.reason}; keeps the mode", "warning"
+            )
+
     def _safety(self, st: VehicleState) -> None:
         """Act on what the safety layer saw: hold (keeping a hold the operator or selector already has), resume
         its own hold, or end the flight."""
         for ev in self.safety.assess(st):
             self.recorder.safety(ev)
+            level = _SAFETY_LEVEL.get(ev.action, "info")
+            self.event_log.emit(ev.t, "safety", ev.action, f"safety {ev.action} ({ev.cause}): {ev.reason}", level)
             if ev.action == "hold" and self.flight_state in ("waiting", "flying"):
                 self.hold(st, f"safety: {ev.reason}"[:300], kind="safety", at=self.safety.hold_point(st))
             elif ev.action == "resume" and self.flight_state == "holding" and self.hold_kind == "safety":
@@ -338,6 +408,7 @@ class MissionLoop:
             self.vehicle.command(v_b, r)
             self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
             self._check_end(st)
+            self._rtf_sample(st.t)
             self.recorder.telemetry(self.telemetry(st))
         self.vehicle.advance(self.slice_steps * self.dt_phys)
         self.step_count += self.slice_steps
@@ -364,6 +435,21 @@ class MissionLoop:
         elif st.t >= m.timeout_s:
             self.outcome = "timeout"
 
+    def _rtf_sample(self, t: float) -> None:
+        now = time.monotonic()
+        w = self._rtf_window
+        w.append((now, t))
+        while len(w) > 2 and now - w[0][0] > 3.0:  # a moving window of the last 3 s of wall time
+            w.popleft()
+
+    def real_time_factor(self) -> float | None:
+        """Sim time advanced over wall time in the window; None when the loop has not stepped for 0.5 s."""
+        w = self._rtf_window
+        if len(w) < 2 or time.monotonic() - w[-1][0] > 0.5:
+            return None
+        wall = w[-1][0] - w[0][0]
+        return round((w[-1][1] - w[0][1]) / wall, 3) if wall > 0.2 else None
+
     def telemetry(self, st: VehicleState) -> FlightTelemetry:
         """What the loop knows at this instant: the flight record's telemetry and the core of the console's."""
         g = self.grounding
@@ -371,7 +457,9 @@ class MissionLoop:
         if g is not None:
             last = g.decisions[-1] if g.decisions else None
             status = (
-                "holding"
+                "idle"  # the flight ended: nothing is asked any more
+                if self.outcome is not None
+                else "holding"
                 if g.holding
                 else "querying"
                 if g.pending
@@ -391,20 +479,28 @@ class MissionLoop:
             mode=MODES[self.mode].key,
             mode_index=self.mode,
             mode_source=self.mode_source,
+            mode_reason=self.mode_reason,
             position=np.round(st.p, 4).tolist(),
             velocity=np.round(st.v, 4).tolist(),
             yaw=round(st.yaw, 4),
             speed_mps=round(float(np.linalg.norm(st.v)), 4),
             altitude_m=round(float(st.p[2]), 4),
-            clearance_m=round(self.esdf.distance_at(st.p) - self.settings.vehicle.radius_m, 4),
+            clearance_m=self._clearance(st.p),
             instruction=g.instruction if g is not None else None,
             planner_ms=round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
             selector=selector,
             stalled=[MODES[k].key for k, bad in zip(self.planner.modes, self.watch.stalled) if bad],
             recovering=None if self.recovery is None else MODES[self.planner.modes[self.recovery["row"]]].key,
             route_fallbacks={r["key"]: r["reason"] for r in self.route_info() if r["fallback"]},
+            fault_reason=self.fault_reason,
+            real_time_factor=self.real_time_factor(),
             **self._vehicle_telemetry(),
         )
+
+    def _clearance(self, p: np.ndarray) -> float:
+        if not np.all(np.isfinite(p)):  # a broken state (the loop faults on it) must not break the telemetry too
+            return 0.0
+        return round(self.esdf.distance_at(p) - self.settings.vehicle.radius_m, 4)
 
     def _vehicle_telemetry(self) -> dict:
         """The vehicle's status, the safety layer's state and the streamed camera's, for the console's vehicle
@@ -427,6 +523,7 @@ class MissionLoop:
             self.grounding.close()
             for d in self.grounding.decisions:  # answers that never came back are recorded as such
                 if d.outcome == "pending":
+                    d.outcome, d.reason = "cancelled", "the flight ended before the answer came"
                     self.recorder.answer(d, st.t)
             decisions = [d.model_dump() for d in self.grounding.decisions]
         result = FlightResult(
@@ -439,16 +536,19 @@ class MissionLoop:
             events=self.events,
             routes=self.route_info(),
         )
-        self.recorder.telemetry(self.telemetry(st))
-        self.recorder.close(
-            {
-                "outcome": result.outcome,
-                "time_s": round(st.t, 3),
-                "modes": sorted({m["key"] for m in self.timeline}),
-                "contact_with": result.contact,
-            },
-            t=st.t,
-        )
+        try:
+            self.recorder.telemetry(self.telemetry(st))
+        except Exception:  # a faulted loop may not make telemetry any more: the record still closes
+            pass
+        outcome = {
+            "outcome": result.outcome,
+            "time_s": round(st.t, 3),
+            "modes": sorted({m["key"] for m in self.timeline}),
+            "contact_with": result.contact,
+        }
+        if self.fault_reason:
+            outcome["fault"] = self.fault_reason
+        self.recorder.close(outcome, t=st.t)
         return result
 
     def run(self) -> FlightResult:
@@ -457,3 +557,6 @@ class MissionLoop:
         st = self.vehicle.state()
         self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
         return self.finish()
+
+
+_SAFETY_LEVEL = {"hold": "warning", "refuse": "warning", "land": "warning", "end": "error", "emergency_stop": "error"}

@@ -434,7 +434,8 @@ class FlightRecorder:
 
     @_safe
     def event(self, t: float, text: str, warn: bool = False) -> None:
-        """A planner event (a stall, a recovery, a route fallback) on /log."""
+        """A line in /log from outside the recorder's own channels: a planner event (a stall, a recovery, a route
+        fallback), a fault of the loop."""
         self._event(t, text, warn)
 
     def _event(self, t: float, text: str, warn: bool = False) -> None:

@@ -60,7 +60,6 @@ def console_snapshot(
     candidates: list[Candidate],
     fpv_frame: int,
     replay: dict | None = None,
-    events: list[dict] | None = None,
 ) -> Telemetry:
     """``tel`` is MissionLoop.telemetry (or its record); the rest is what the console adds around it."""
     tel = FlightTelemetry.model_validate(tel)
@@ -80,7 +79,6 @@ def console_snapshot(
             last_decision=None if last_decision is None else _without_prompt(Decision.model_validate(last_decision)),
         ),
         replay=replay,
-        events=list(events or [])[-50:],
     ).model_copy(update={"t": round(float(tel.t), 3)})
 
 

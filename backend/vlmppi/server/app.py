@@ -14,10 +14,12 @@ from fastapi.staticfiles import StaticFiles
 
 from .. import REPO_ROOT, __version__
 from ..messages import ConsoleConfig
+from ..runtime.events import operator_client
 from .backend import ConsoleBackend
 from .deps import ConsoleOptions, Options
 from .errors import install_error_handlers
-from .routes import commands, mission, modes, replay, streams, vehicle
+from .openapi import install_live_openapi
+from .routes import commands, events, mission, modes, replay, streams, vehicle, view
 
 FRONTEND = REPO_ROOT / "frontend"
 
@@ -37,6 +39,7 @@ def create_app(
     viser_port: int | None = None,
     token: str | None = None,
     telemetry_hz: float = 25.0,
+    view3d=None,
 ) -> FastAPI:
     if not isinstance(service, ConsoleBackend):
         raise TypeError(f"{type(service).__name__} is not a ConsoleBackend")
@@ -53,9 +56,12 @@ def create_app(
         telemetry_hz=telemetry_hz,
     )
     app.state.stopping = threading.Event()  # set when the server shuts down: streams end
+    app.state.view3d = view3d  # the viser bridge (server/viser_bridge.py), None when the 3D view is off
     install_error_handlers(app)
-    for r in (mission, modes, commands, vehicle, streams, replay):
+    for r in (mission, modes, commands, vehicle, streams, replay, events, view):
         app.include_router(r.router)
+    install_live_openapi(app, service)
+    app.add_middleware(OperatorClient)
 
     @app.get("/api/console-config", response_model=ConsoleConfig, tags=["page"])
     def console_config(request: Request, options: Options):
@@ -64,6 +70,8 @@ def create_app(
             viser_url=f"http://{host}:{options.viser_port}" if options.viser_port else None,
             control_requires_token=options.need_token,
             replay=service.is_replay,
+            clearance_warn_m=service.settings.planning.collision.eps_nom_m,  # the nominal margin
+            view_preset=None if view3d is None else view3d.preset,
         )
 
     @app.get("/", include_in_schema=False)
@@ -73,3 +81,23 @@ def create_app(
     if Path(FRONTEND).is_dir():
         app.mount("/static", StaticFiles(directory=FRONTEND), name="static")
     return app
+
+
+class OperatorClient:
+    """Who sends a command, for the event list: the page says so in X-Operator; other clients are "api". Pure
+    ASGI (no task in between), so the value reaches the handler's thread."""
+
+    def __init__(self, app):
+        self.app = app
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        headers = dict(scope.get("headers") or [])
+        label = headers.get(b"x-operator", b"").decode("utf-8", "replace").strip()[:60] or "api"
+        client = scope.get("client")
+        token = operator_client.set(f"{label} @ {client[0]}" if client else label)
+        try:
+            return await self.app(scope, receive, send)
+        finally:
+            operator_client.reset(token)

@@ -7,6 +7,8 @@ from fastapi import FastAPI, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import ValidationError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.routing import Match
 
 from ..grounding.scheduler import InstructionError
 from ..messages import ErrorOut
@@ -26,8 +28,7 @@ def install_error_handlers(app: FastAPI) -> None:
     async def _request(request: Request, exc: RequestValidationError):
         errs = exc.errors()
         parts = []
-        for e in errs[:5]:
-            where = ".".join(str(x) for x in e.get("loc", []) if x != "body") or "body"
+        for where, e in _one_per_field(errs)[:5]:
             if e.get("type") == "json_invalid":
                 parts.append(f"the body is not valid JSON ({e.get('ctx', {}).get('error', e.get('msg'))})")
             else:
@@ -38,6 +39,15 @@ def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(HTTPException)
     async def _http(request: Request, exc: HTTPException):
         return _error(exc.status_code, str(exc.detail), headers=getattr(exc, "headers", None))
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _starlette(request: Request, exc: StarletteHTTPException):
+        headers = dict(getattr(exc, "headers", None) or {})
+        if exc.status_code == 405:  # every method the path has (GET and POST of /api/replay are two routes)
+            methods = [m for m in _METHODS if _routed(request, m)]
+            if methods:
+                headers["Allow"] = ", ".join(methods)
+        return _error(exc.status_code, str(exc.detail), headers=headers or None)
 
     @app.exception_handler(CommandError)
     async def _command(request: Request, exc: CommandError):
@@ -56,3 +66,33 @@ def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(TimeoutError)
     async def _timeout(request: Request, exc: TimeoutError):
         return _error(503, "the mission loop did not answer in time")
+
+
+def _one_per_field(errs: list[dict]) -> list[tuple[str, dict]]:
+    """A value that fits no branch of a union (a number, a boolean or a list) fails each branch; say it once per
+    field: the branch that took the value's type, else the one that got furthest into it, else the first."""
+    best: dict[str, tuple[tuple, dict]] = {}
+    for e in errs:
+        loc = [x for x in e.get("loc", []) if x != "body"]
+        names = [str(x) for x in loc if not _is_branch(x)]
+        where = ".".join(names) or "body"
+        # the branch that took the value's type and refused its value ("finite_number") says the most
+        rank = (not str(e.get("type", "")).endswith("_type"), len(loc))
+        if where not in best or rank > best[where][0]:
+            best[where] = (rank, e)
+    # a deeper error (params.bias.1) makes its field's shallower siblings (params.bias) redundant
+    keys = [k for k in best if not any(o != k and o.startswith(k + ".") for o in best)]
+    return [(k, best[k][1]) for k in keys]
+
+
+def _is_branch(x) -> bool:
+    """pydantic's name of a union branch in an error's loc: 'int', 'list[float]', 'constrained-str', ..."""
+    return isinstance(x, str) and (x in {"int", "float", "bool", "str"} or "[" in x or x.startswith("constrained"))
+
+
+_METHODS = ("GET", "HEAD", "POST", "PUT", "PATCH", "DELETE")
+
+
+def _routed(request: Request, method: str) -> bool:
+    scope = {**request.scope, "method": method}
+    return any(route.matches(scope)[0] == Match.FULL for route in request.app.router.routes)
