@@ -260,6 +260,44 @@ class RecordConfig(BaseModel):
     jpeg_quality: int = Field(80, ge=10, le=100, description="query overlays encoded for the record")
 
 
+class BetaflightConfig(BaseModel):
+    """A Betaflight flight controller flown over MSP (--vehicle betaflight | betaflight-sitl): the
+    companion-side outer loop (body velocity + yaw rate -> ANGLE-mode sticks), the link and the SITL."""
+
+    connect: str = Field("tcp:127.0.0.1:5761", description="MSP link: tcp:HOST:PORT or a serial device (/dev/ttyACM0)")
+    odometry: str = Field(
+        "udp:0.0.0.0:14540", description="where MAVLink ODOMETRY arrives (a VIO / LiDAR-odometry bridge)"
+    )
+    rc_rate_hz: float = Field(50.0, ge=10, le=200, description="MSP_SET_RAW_RC stream and outer-loop rate")
+    k_vel: float = Field(2.0, gt=0, description="velocity error -> acceleration [1/s]")
+    k_vel_z: float = Field(2.5, gt=0, description="vertical velocity error -> acceleration [1/s]")
+    k_hover_i: float = Field(0.25, ge=0, description="hover-throttle estimate: integral of the vertical velocity error")
+    hover_throttle: float = Field(0.55, gt=0, lt=1, description="first guess of the hover throttle (0..1)")
+    tilt_max_deg: float = Field(25.0, gt=0, le=45, description="largest roll/pitch the outer loop asks for")
+    a_max_z_mps2: float = Field(3.0, gt=0)
+    roll_pitch_rate_dps: int = Field(300, ge=100, le=1000, description="rates set on the FC (ACTUAL, linear)")
+    yaw_rate_dps: int = Field(200, ge=50, le=1000)
+    angle_limit_deg: int = Field(45, ge=10, le=80, description="ANGLE mode: full stick = this tilt")
+    level_p: int = Field(70, ge=10, le=200, description="ANGLE mode's attitude gain (PID_LEVEL P) set on the FC")
+    failsafe_delay_s: float = Field(0.5, ge=0.1, le=20, description="RC loss: sticks held this long (stage 1)")
+    failsafe_procedure: Literal["AUTO-LAND", "DROP"] = Field("AUTO-LAND", description="then this (stage 2)")
+    failsafe_landing_time_s: int = Field(20, ge=1, le=250, description="AUTO-LAND disarms after this at most")
+    link_timeout_s: float = Field(0.5, gt=0, description="no MSP answer for this long: link lost")
+    odometry_timeout_s: float = Field(0.3, gt=0, description="no odometry for this long: the outer loop levels out")
+    takeoff_speed_mps: float = Field(0.5, gt=0, le=3)
+    land_speed_mps: float = Field(0.4, gt=0, le=3)
+    persist_setup: bool = Field(False, description="write the setup to the FC's EEPROM (default: RAM only)")
+    sitl_binary: Path | None = Field(None, description="the SITL executable; default: the one `make setup` built")
+    sitl_boot_timeout_s: float = Field(6.0, gt=0, description="a boot whose PID loop has not run by then is restarted")
+    sitl_boot_attempts: int = Field(4, ge=1, le=20)
+    sitl_fdm_rate_hz: float = Field(1000.0, ge=500, le=4000, description="physics and FDM packets to the SITL")
+    sitl_motor_tau_s: float = Field(0.02, ge=0, description="rotor spin-up time constant in the SITL's physics")
+    sitl_odometry_hz: float = Field(100.0, gt=0, le=500, description="ODOMETRY from the SITL's physics")
+    sitl_home: tuple[float, float, float] = Field(
+        (47.397742, 8.545594, 488.0), description="latitude, longitude, altitude of the SITL's virtual GPS origin"
+    )
+
+
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="VLMPPI_", env_nested_delimiter="__", extra="forbid")
 
@@ -274,6 +312,7 @@ class Settings(BaseSettings):
     camera: CameraConfig = CameraConfig()
     grounding: GroundingConfig = GroundingConfig()
     record: RecordConfig = RecordConfig()
+    betaflight: BetaflightConfig = BetaflightConfig()
 
     @classmethod
     def settings_customise_sources(

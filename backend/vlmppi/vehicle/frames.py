@@ -92,3 +92,15 @@ def quat_ned_frd_to_world_flu(q_wxyz) -> np.ndarray:
 
 
 quat_world_flu_to_ned_frd = quat_ned_frd_to_world_flu
+
+
+def world_to_enu(v_world) -> np.ndarray:
+    """Our world (x north, y west, z up) -> ENU (east, north, up): GPS-style velocity (the SITL's virtual
+    GPS takes its velocity this way)."""
+    v = np.asarray(v_world, dtype=float)
+    return np.array([-v[1], v[0], v[2]])
+
+
+def enu_to_world(v_enu) -> np.ndarray:
+    v = np.asarray(v_enu, dtype=float)
+    return np.array([v[1], -v[0], v[2]])

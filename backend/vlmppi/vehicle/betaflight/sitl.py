@@ -1,0 +1,363 @@
+"""--vehicle betaflight-sitl: the real Betaflight 4.6 firmware (SITL build) flying MuJoCo's quadrotor.
+
+Three processes: the SITL (the flight controller, its own folder for eeprom.bin), the physics bridge
+(sim/betaflight_bridge.py: rigid body and rotors at 1 kHz, FDM out, motors in, ODOMETRY to us) and this
+one (the companion: MSP over TCP 5761, the outer loop, the planner). The firmware's failure modes on a
+busy machine are handled here:
+- an FDM packet before TCP 5761 accepts can crash the firmware: the bridge sends none until we have
+  connected to 5761 and told it ``go``;
+- about one boot in eight stalls (the PID loop never runs: cycle time 0): a boot is healthy once
+  MSP_STATUS_EX reports a cycle time > 0 and motor packets flow back; otherwise the SITL is killed and
+  started again (``sitl_boot_attempts``), each restart logged;
+- the clock-ratio jumps: pinned to 1 by the bridge's FDM timestamps (see its docstring).
+The firmware's UDP/TCP ports are fixed, so one SITL runs per machine: a lock file says who has it.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import json
+import logging
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .. import frames
+from ..base import VehicleStatus
+from . import fc, msp
+from .firmware import find_binary
+from .odometry import MavlinkOdometry
+from .vehicle import BetaflightVehicle, VehicleError
+
+log = logging.getLogger(__name__)
+
+MSP_PORT = 5761  # UART1 (MSP) of the SITL: BASE_PORT 5760 + 1
+LOCK_PATH = Path(tempfile.gettempdir()) / "vlmppi-betaflight-sitl.lock"
+
+
+class SitlError(RuntimeError):
+    pass
+
+
+def quiet_env() -> dict:
+    """One thread per numeric library: two processes spinning OpenMP threads slow each other 4-18x."""
+    return dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+
+
+class SitlLock:
+    def __init__(self):
+        self.fd = os.open(LOCK_PATH, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.lseek(self.fd, 0, 0)
+            who = os.read(self.fd, 200).decode(errors="replace").strip() or "another process"
+            os.close(self.fd)
+            raise SitlError(
+                f"a Betaflight SITL is already running on this machine ({who}); its ports (TCP 5761, UDP 9002-9004) "
+                "are fixed by the firmware, so only one can run at a time"
+            ) from None
+        os.ftruncate(self.fd, 0)
+        os.write(self.fd, f"pid {os.getpid()}".encode())
+
+    def release(self) -> None:
+        if self.fd is not None:
+            fcntl.flock(self.fd, fcntl.LOCK_UN)
+            os.close(self.fd)
+            self.fd = None
+
+
+def ground_below(model: mujoco.MjModel, data: mujoco.MjData, p: np.ndarray, exclude_body: int = -1) -> float:
+    """Height of the first surface straight below p (the floor, or furniture)."""
+    geomid = np.zeros(1, dtype=np.int32)
+    dist = mujoco.mj_ray(model, data, np.asarray(p, float), np.array([0.0, 0.0, -1.0]), None, 1, exclude_body, geomid)
+    if dist < 0:
+        raise SitlError(f"no ground below the start {np.round(p, 2).tolist()}: the drone must start on a surface")
+    return float(p[2] - dist)
+
+
+class SitlRig:
+    """The SITL process and the physics bridge, booted healthy. ``client`` is the MSP link (TCP 5761)."""
+
+    def __init__(self, scene, settings, yaw: float, start: np.ndarray | None = None):
+        self.cfg = settings.betaflight
+        self.binary = find_binary(self.cfg.sitl_binary)
+        self.lock = SitlLock()
+        self.dir = Path(tempfile.mkdtemp(prefix="vlmppi-sitl-"))
+        self.sitl: subprocess.Popen | None = None
+        self.bridge: subprocess.Popen | None = None
+        self.client: msp.MspClient | None = None
+        self.odometry: MavlinkOdometry | None = None
+        self.boot_attempts = 0
+        self.boot_log: list[str] = []
+        self.last_status: dict = {}
+        self._status_lock = threading.Lock()
+        try:
+            self._start(scene, settings, yaw, start)
+        except BaseException:
+            self.close()
+            raise
+
+    # --- start ----------------------------------------------------------------------------------------
+
+    def _start(self, scene, settings, yaw, start) -> None:
+        from ...sim.quadrotor import build_sim_model
+
+        start = scene.mission.start if start is None else np.asarray(start, float)
+        probe = build_sim_model(scene, settings, np.array([start[0], start[1], start[2] + 50.0]), yaw)
+        pdata = mujoco.MjData(probe.model)
+        mujoco.mj_forward(probe.model, pdata)
+        floor = ground_below(probe.model, pdata, start, exclude_body=probe.body_id)
+        self.ground_start = np.array([start[0], start[1], floor + 0.03])
+        s = settings.model_copy(deep=True)
+        s.physics.timestep_s = 1.0 / self.cfg.sitl_fdm_rate_hz
+        self.sim = build_sim_model(scene, s, self.ground_start, yaw)
+        model_path = self.dir / "model.mjb"
+        mujoco.mj_saveModel(self.sim.model, str(model_path), None)
+        self.odometry = MavlinkOdometry("udp:127.0.0.1:0")
+        self.status_sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.status_sock.bind(("127.0.0.1", 0))
+        self.status_sock.settimeout(0.1)
+        bridge_cfg = {
+            "model_path": str(model_path),
+            "max_thrust_per_rotor_n": settings.vehicle.max_thrust_per_rotor_n,
+            "motor_tau_s": self.cfg.sitl_motor_tau_s,
+            "home": list(self.cfg.sitl_home),
+            "odometry_port": self.odometry.port,
+            "status_port": self.status_sock.getsockname()[1],
+            "odometry_hz": self.cfg.sitl_odometry_hz,
+        }
+        self.bridge = subprocess.Popen(
+            [sys.executable, "-m", "vlmppi.sim.betaflight_bridge", json.dumps(bridge_cfg)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=open(self.dir / "bridge.log", "w"),
+            text=True,
+            env=quiet_env(),
+        )
+        ready = self.bridge.stdout.readline().strip()
+        if ready != "ready":
+            err = (self.dir / "bridge.log").read_text()[-500:]
+            raise SitlError(f"the physics bridge did not start: {err or 'no output'}")
+        self._status_thread = threading.Thread(target=self._read_status, daemon=True)
+        self._status_thread.start()
+        self.boot()
+
+    def _read_status(self) -> None:
+        while self.bridge is not None and self.bridge.poll() is None:
+            try:
+                data = self.status_sock.recv(65536)
+            except TimeoutError:
+                continue
+            except OSError:
+                return
+            with self._status_lock:
+                self.last_status = json.loads(data)
+
+    def bridge_status(self) -> dict:
+        with self._status_lock:
+            return dict(self.last_status)
+
+    def _tell_bridge(self, line: str) -> None:
+        self.bridge.stdin.write(line + "\n")
+        self.bridge.stdin.flush()
+
+    def _launch_sitl(self) -> None:
+        (self.dir / "eeprom.bin").unlink(missing_ok=True)  # every boot from the firmware's defaults
+        self.sitl = subprocess.Popen(
+            [str(self.binary)],
+            cwd=self.dir,
+            stdout=open(self.dir / f"sitl-{self.boot_attempts}.log", "w"),
+            stderr=subprocess.STDOUT,
+            env=quiet_env(),
+            start_new_session=True,
+        )
+
+    def _connect_msp(self, timeout_s: float) -> msp.MspClient:
+        deadline = time.monotonic() + timeout_s
+        while True:
+            if self.sitl.poll() is not None:
+                raise SitlError(f"the SITL exited with code {self.sitl.returncode} while booting")
+            try:
+                return msp.MspClient.connect(f"tcp:127.0.0.1:{MSP_PORT}")
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise SitlError(f"the SITL's TCP {MSP_PORT} did not accept in {timeout_s:.0f} s") from None
+                time.sleep(0.05)
+
+    def boot_is_healthy(self, client: msp.MspClient, timeout_s: float) -> tuple[bool, str]:
+        """The PID loop runs (cycle time > 0) and motor packets come back for our FDM packets."""
+        deadline = time.monotonic() + timeout_s
+        servo0 = self.bridge_status().get("servo_received", 0)
+        why = "no MSP_STATUS_EX answer"
+        while time.monotonic() < deadline:
+            try:
+                st = fc.decode_status_ex(client.request(msp.MSP_STATUS_EX, timeout_s=0.3))
+            except msp.MspError as e:
+                why = str(e)
+                time.sleep(0.1)
+                continue
+            servo = self.bridge_status().get("servo_received", 0) - servo0
+            if st.cycle_time_us > 0 and servo > 50:
+                return True, f"cycle time {st.cycle_time_us} us, {servo} motor packets"
+            why = f"cycle time {st.cycle_time_us} us, {servo} motor packets"
+            time.sleep(0.1)
+        return False, why
+
+    def boot(self) -> None:
+        attempts = self.cfg.sitl_boot_attempts
+        while True:
+            self.boot_attempts += 1
+            self._launch_sitl()
+            client = None
+            try:
+                client = self._connect_msp(timeout_s=10.0)
+                self._tell_bridge("go")  # only now: FDM before TCP 5761 accepts can crash the firmware
+                ok, why = self.boot_is_healthy(client, self.cfg.sitl_boot_timeout_s)
+            except SitlError as e:
+                ok, why = False, str(e)
+            if ok:
+                self.client = client
+                self.boot_log.append(f"boot {self.boot_attempts}: healthy ({why})")
+                log.info("betaflight SITL: %s", self.boot_log[-1])
+                return
+            self.boot_log.append(f"boot {self.boot_attempts}: stalled ({why}); restarting the SITL")
+            log.warning("betaflight SITL: %s", self.boot_log[-1])
+            self._tell_bridge("pause")
+            if client is not None:
+                client.close()
+            self._kill_sitl()
+            if self.boot_attempts >= attempts:
+                raise SitlError(f"the SITL did not boot healthy in {attempts} attempts: " + "; ".join(self.boot_log))
+
+    # --- stop -----------------------------------------------------------------------------------------
+
+    def _kill_sitl(self) -> None:
+        p, self.sitl = self.sitl, None
+        if p is None or p.poll() is not None:
+            return
+        try:
+            os.killpg(p.pid, signal.SIGTERM)
+            p.wait(timeout=2.0)
+        except (subprocess.TimeoutExpired, ProcessLookupError):
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            p.wait(timeout=2.0)
+
+    def close(self) -> None:
+        if self.client is not None:
+            self.client.close()
+            self.client = None
+        self._kill_sitl()
+        b, self.bridge = self.bridge, None
+        if b is not None:
+            try:
+                b.stdin.close()
+                b.wait(timeout=3.0)
+            except (OSError, subprocess.TimeoutExpired):
+                b.kill()
+                b.wait(timeout=2.0)
+        if self.odometry is not None:
+            self.odometry.close()
+            self.odometry = None
+        if getattr(self, "status_sock", None) is not None:
+            self.status_sock.close()
+        if self.lock is not None:
+            self.lock.release()
+            self.lock = None
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+class BetaflightSitlVehicle(BetaflightVehicle):
+    """BetaflightVehicle on the SITL rig, plus what only a simulator knows: contacts, and the FPV image
+    rendered from the odometry pose."""
+
+    def __init__(self, scene, settings, yaw: float = 0.0, start: np.ndarray | None = None):
+        self.rig = SitlRig(scene, settings, yaw, start)
+        self.settings = settings
+        try:
+            super().__init__(
+                self.rig.client, self.rig.odometry, settings.betaflight, kind="betaflight-sitl", firmware_note="SITL"
+            )
+            if self.odometry.wait(5.0) is None:
+                raise SitlError("no odometry from the physics bridge")
+        except BaseException:
+            self.rig.close()
+            raise
+        self._contacts_at_start: int | None = None
+        self.contact_geom: str | None = None
+        self._renderer = None
+        self._render_data = None
+
+    def start_mission(self) -> None:
+        """From now on any new contact is a collision (the floor under the start was touched before)."""
+        self._contacts_at_start = self.rig.bridge_status().get("n_contacts", 0)
+        self.reset_clock()
+        self._advance_target = None
+
+    def collided(self) -> bool:
+        if self._contacts_at_start is None:
+            return False
+        st = self.rig.bridge_status()
+        if st.get("n_contacts", 0) > self._contacts_at_start:
+            if self.contact_geom is None:
+                new = st["contacts"][-(st["n_contacts"] - self._contacts_at_start) :]
+                self.contact_geom = new[0]["geom"] if new else "?"
+            return True
+        return False
+
+    def status(self) -> VehicleStatus:
+        s = super().status()
+        b = self.rig.bridge_status()
+        if b.get("slips"):
+            s.flags = [*s.flags, f"PHYSICS_SLIPS:{b['slips']}"]
+        return s
+
+    def real_time_factor(self) -> float | None:
+        b = self.rig.bridge_status()
+        return round(b["t"] / b["wall_s"], 4) if b.get("wall_s") else None
+
+    def render_fpv(self) -> np.ndarray:
+        """The FPV camera at the odometry pose (a kinematic copy of the bridge's model)."""
+        from ...sim.quadrotor import DRONE_PREFIX
+        from ...sim.render import FpvRenderer
+
+        if self._renderer is None:
+            c = self.settings.camera
+            self._render_data = mujoco.MjData(self.rig.sim.model)
+            self._renderer = FpvRenderer(self.rig.sim.model, DRONE_PREFIX + "fpv", c.width, c.height, c.shadows)
+        o = self._odo()
+        d, qa = self._render_data, self.rig.sim.qpos_adr
+        d.qpos[qa : qa + 3] = o.p
+        d.qpos[qa + 3 : qa + 7] = frames.matrix_to_quat_wxyz(o.R)
+        mujoco.mj_forward(self.rig.sim.model, d)
+        return self._renderer.render(d)
+
+    def close(self) -> None:
+        try:
+            super().close()
+        finally:
+            if self._renderer is not None:
+                self._renderer.close()
+                self._renderer = None
+            self.rig.close()
+
+
+def sitl_vehicle_or_error(scene, settings, yaw: float) -> BetaflightSitlVehicle:
+    """The factory `--vehicle betaflight-sitl` uses."""
+    try:
+        return BetaflightSitlVehicle(scene, settings, yaw=yaw)
+    except (SitlError, VehicleError, msp.MspError) as e:
+        raise SitlError(f"betaflight-sitl: {e}") from None
