@@ -67,15 +67,32 @@ def cmd_fly(args) -> int:
         try:
             selector = make_selector(settings)
             esdf = world_for(scene, settings)
-            flight = fly_language(
-                settings, scene, instructions, selector=selector, seed=args.seed, esdf=esdf, time_scale=args.time_scale
-            )
+            with _vehicle_errors():
+                flight = fly_language(
+                    settings,
+                    scene,
+                    instructions,
+                    selector=selector,
+                    seed=args.seed,
+                    esdf=esdf,
+                    time_scale=args.time_scale,
+                    vehicle_kind=args.vehicle,
+                )
         except (InstructionError, SelectorError) as e:
             raise UsageError(str(e)) from None
         out = {"scene": scene.name, "selector": selector.name, "seed": args.seed, **flight.summary}
     else:
         esdf = world_for(scene, settings)
-        flight = fly_mode(settings, scene, mode.index, seed=args.seed, esdf=esdf, time_scale=args.time_scale)
+        with _vehicle_errors():
+            flight = fly_mode(
+                settings,
+                scene,
+                mode.index,
+                seed=args.seed,
+                esdf=esdf,
+                time_scale=args.time_scale,
+                vehicle_kind=args.vehicle,
+            )
         out = {"scene": scene.name, "mode": mode.key, "seed": args.seed, **flight.summary}
     out["record"] = str(flight.record) if flight.record else None
     if args.out:
@@ -86,6 +103,22 @@ def cmd_fly(args) -> int:
         for k, v in out.items():
             print(f"{k:>24}: {v}")
     return 0
+
+
+class _vehicle_errors:
+    """A vehicle that cannot start or take off (no SITL built, arming refused) is one line on stderr, exit 2."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, e, tb):
+        if e is None:
+            return False
+        from .vehicle.betaflight.errors import VEHICLE_START_ERRORS
+
+        if isinstance(e, VEHICLE_START_ERRORS):
+            raise UsageError(str(e)) from None
+        return False
 
 
 def cmd_ground(args) -> int:
@@ -320,6 +353,13 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--out", help="write the flown track as CSV")
     f.add_argument("--json", action="store_true", help="last stdout line is one JSON object")
     f.add_argument("--no-record", action="store_true", help="do not write the flight record (MCAP)")
+    f.add_argument(
+        "--vehicle",
+        choices=["sim", "betaflight-sitl"],
+        default="sim",
+        help="sim: MuJoCo with vlmppi's flight controller; betaflight-sitl: the Betaflight 4.6 firmware (SITL) "
+        "flies MuJoCo's quadrotor, in real time",
+    )
     f.add_argument(
         "--time-scale",
         type=float,

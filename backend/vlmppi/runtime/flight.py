@@ -59,6 +59,41 @@ def recorder_for(settings: Settings, scene: Scene, record: bool | Path, meta: di
     return open_recorder(settings, scene, "fly", meta, path=None if record is True else Path(record))
 
 
+VEHICLE_KINDS = ("sim", "betaflight-sitl")
+
+
+def make_flight_vehicle(kind: str, scene: Scene, settings: Settings, yaw: float):
+    """The vehicle a headless flight or the console flies (kind -> factory; i12's make_vehicle folds these in)."""
+    if kind == "sim":
+        return MujocoVehicle(scene, settings, yaw=yaw)
+    if kind == "betaflight-sitl":
+        from ..vehicle.betaflight.sitl import sitl_vehicle_or_error
+
+        return sitl_vehicle_or_error(scene, settings, yaw)
+    raise ValueError(f"unknown vehicle {kind!r}; known: {', '.join(VEHICLE_KINDS)}")
+
+
+def take_off_for_mission(vehicle, scene: Scene) -> None:
+    """A real vehicle (one that arms) starts on the ground below the start: arm, climb to the start's height.
+    The mission's clock and contact watch start once it holds there."""
+    if not hasattr(vehicle, "arm"):
+        return
+    vehicle.arm()
+    vehicle.takeoff(float(scene.mission.start[2]))
+    if hasattr(vehicle, "start_mission"):
+        vehicle.start_mission()
+
+
+def land_after_mission(vehicle) -> None:
+    if hasattr(vehicle, "land") and getattr(vehicle, "armed", False):
+        vehicle.land()
+
+
+def vehicle_meta(vehicle) -> dict:
+    st = vehicle.status()
+    return {"vehicle": st.kind, "firmware": st.firmware or "vlmppi sim flight controller"}
+
+
 def fly_mode(
     settings: Settings,
     scene: Scene,
@@ -67,12 +102,20 @@ def fly_mode(
     esdf: Esdf | None = None,
     record: bool | Path = True,
     time_scale: float = 0.0,
+    vehicle_kind: str = "sim",
 ) -> Flight:
-    """time_scale > 0 paces the flight to that multiple of real time (WallClock); 0 flies as fast as it can."""
+    """time_scale > 0 paces the flight to that multiple of real time (WallClock); 0 flies as fast as it can
+    (a real-time vehicle such as betaflight-sitl paces itself)."""
     esdf = esdf or world_for(scene, settings)
-    recorder = recorder_for(settings, scene, record, {"mode": MODES[mode].key, "seed": seed})
     yaw0 = heading_to_goal(scene.mission)
-    vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
+    vehicle = make_flight_vehicle(vehicle_kind, scene, settings, yaw0)
+    try:
+        take_off_for_mission(vehicle, scene)
+    except BaseException:
+        vehicle.close()
+        raise
+    meta = {"mode": MODES[mode].key, "seed": seed, **vehicle_meta(vehicle)}
+    recorder = recorder_for(settings, scene, record, meta)
     planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, seed=seed)
     loop = MissionLoop(
         settings=settings,
@@ -86,9 +129,21 @@ def fly_mode(
     )
     try:
         result = loop.run()
+        land_after_mission(vehicle)
     finally:
         recorder.close()
-    return Flight(result=result, summary=summarize(result, scene, esdf, settings), record=recorder.path)
+        vehicle.close()
+    summary = summarize(result, scene, esdf, settings)
+    summary.update(meta_summary(vehicle, meta))
+    return Flight(result=result, summary=summary, record=recorder.path)
+
+
+def meta_summary(vehicle, meta: dict) -> dict:
+    out = {"vehicle": meta["vehicle"], "firmware": meta["firmware"]}
+    if hasattr(vehicle, "real_time_factor"):
+        out["real_time_factor"] = vehicle.real_time_factor()
+        out["sitl_boots"] = vehicle.rig.boot_attempts
+    return out
 
 
 def fly_language(
@@ -101,6 +156,7 @@ def fly_language(
     always_render: bool = False,
     record: bool | Path = True,
     time_scale: float = 0.0,
+    vehicle_kind: str = "sim",
 ) -> Flight:
     """A language-conditioned flight: instructions [(t, text)] go to the selector at those sim times."""
     from ..grounding.camera import PinholeCamera
@@ -111,11 +167,15 @@ def fly_language(
         check_instruction(text, settings.grounding.instruction_max_chars)
     esdf = esdf or world_for(scene, settings)
     selector = selector or make_selector(settings)
-    recorder = recorder_for(
-        settings, scene, record, {"selector": selector.name, "seed": seed, "instructions": json.dumps(instructions)}
-    )
     yaw0 = heading_to_goal(scene.mission)
-    vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
+    vehicle = make_flight_vehicle(vehicle_kind, scene, settings, yaw0)
+    try:
+        take_off_for_mission(vehicle, scene)
+    except BaseException:
+        vehicle.close()
+        raise
+    meta = {"selector": selector.name, "seed": seed, "instructions": json.dumps(instructions), **vehicle_meta(vehicle)}
+    recorder = recorder_for(settings, scene, record, meta)
     r = settings.vehicle.radius_m
     planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
     query_planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
@@ -142,10 +202,12 @@ def fly_language(
     )
     try:
         result = loop.run()
+        land_after_mission(vehicle)
     finally:
         vehicle.close()
         recorder.close()
     summary = summarize(result, scene, esdf, settings)
+    summary.update(meta_summary(vehicle, meta))
     summary["modes"] = result.modes
     lat = [d["latency_s"] for d in result.decisions if d["outcome"] == "ok" and d["latency_s"] is not None]
     summary["selector_latency_s_mean"] = round(float(np.mean(lat)), 3) if lat else None
@@ -165,6 +227,10 @@ def summarize(result: FlightResult, scene: Scene, esdf: Esdf, settings: Settings
         out["contact_with"] = result.contact
     out.update(flight_summary(t, p, v, scene.mission, esdf, settings.vehicle.radius_m))
     out["planner_ms_median"] = round(statistics.median(result.planner_ms), 3) if result.planner_ms else 0.0
+    if result.tracking_error_m:
+        e = np.asarray(result.tracking_error_m)
+        out["tracking_error_m_rms"] = round(float(np.sqrt(np.mean(e * e))), 4)
+        out["tracking_error_m_max"] = round(float(e.max()), 4)
     return out
 
 

@@ -39,6 +39,7 @@ class FlightResult:
     contact: str | None = None
     modes: list[dict] = field(default_factory=list)  # timeline of selected modes: {t, key, source}
     decisions: list[dict] = field(default_factory=list)  # the selector log
+    tracking_error_m: list[float] = field(default_factory=list)  # |p - reference| at each PID tick while flying
 
     @property
     def reached_goal(self) -> bool:
@@ -76,6 +77,7 @@ class MissionLoop:
         self.plan_t = 0.0
         self.track: list[TrackSample] = []
         self.planner_ms: list[float] = []
+        self.tracking_error_m: list[float] = []
         self.outcome: str | None = None
         # "fixed" (fly --mode), "initial" (the default until the selector's first answer), "selector", "lock"
         self.mode_source = "fixed" if self.grounding is None else "initial"
@@ -204,7 +206,10 @@ class MissionLoop:
             if self.grounding is not None:
                 self._ground(st)
         if self.step_count % self.pid_every == 0:
-            v_b, r = self.tracker.update(st.t, st.p, st.yaw, self.reference(), self.pid_every * self.dt_phys)
+            ref = self.reference()
+            v_b, r = self.tracker.update(st.t, st.p, st.yaw, ref, self.pid_every * self.dt_phys)
+            if self.flight_state == "flying":
+                self.tracking_error_m.append(float(np.linalg.norm(ref.sample(st.t)[0:3] - st.p)))
             self.vehicle.command(v_b, r)
             self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
             self._check_end(st)
@@ -284,6 +289,7 @@ class MissionLoop:
             contact=getattr(self.vehicle, "contact_geom", None),
             modes=self.timeline,
             decisions=decisions,
+            tracking_error_m=self.tracking_error_m,
         )
         self.recorder.telemetry(self.telemetry(st))
         self.recorder.close(

@@ -46,9 +46,16 @@ ARMING_DISABLE_FLAGS = (
 )
 # src/main/msp/msp_box.c permanent ids of the boxes vlmppi reads or sets
 BOX_ARM, BOX_ANGLE, BOX_HORIZON, BOX_ALTHOLD, BOX_POSHOLD, BOX_FAILSAFE = 0, 1, 2, 3, 11, 27
-BOX_NAMES = {0: "ARM", 1: "ANGLE", 2: "HORIZON", 3: "ALTHOLD", 11: "POSHOLD", 27: "FAILSAFE", 28: "AIRMODE", 46: "GPS RESCUE"}
-# flags that clear by themselves shortly after boot, or that our own arming sequence clears
-TRANSIENT_FLAGS = frozenset({"BOOTGRACE", "CALIB", "ARM_SWITCH", "THROTTLE", "RXLOSS", "FAILSAFE", "ANGLE"})
+BOX_NAMES = {
+    0: "ARM",
+    1: "ANGLE",
+    2: "HORIZON",
+    3: "ALTHOLD",
+    11: "POSHOLD",
+    27: "FAILSAFE",
+    28: "AIRMODE",
+    46: "GPS RESCUE",
+}
 # Betaflight's channel order inside the FC (rcData): roll, pitch, yaw, throttle, AUX1.. The order on the
 # wire is the FC's channel map (MSP_RX_MAP; default AETR: roll, pitch, throttle, yaw)
 ROLL, PITCH, YAW, THROTTLE, AUX1, AUX2 = range(6)
@@ -170,7 +177,7 @@ class Setup:
     failsafe_procedure: str = "AUTO-LAND"
     failsafe_landing_time_s: int = 20
     failsafe_throttle_us: int = 1300  # stage 2 throttle when the FC has no altitude (no baro, no GPS)
-    yaw_motors_reversed: bool = False
+    yaw_motors_reversed: bool | None = None  # None: leave the FC's (it matches the drone's props)
     extra: dict = field(default_factory=dict)
 
 
@@ -199,7 +206,8 @@ def apply_setup(client: msp.MspClient, setup: Setup, persist: bool = False) -> A
         arm = ModeRange(slot, BOX_ARM, setup.arm_aux, 32, 48)
         notes.append(f"ARM on AUX{setup.arm_aux + 1} 1700-2100 us (slot {slot})")
     else:
-        notes.append(f"ARM kept as configured: AUX{arm.aux + 1} {step_to_pwm(arm.start_step)}-{step_to_pwm(arm.end_step)}")
+        lo, hi = step_to_pwm(arm.start_step), step_to_pwm(arm.end_step)
+        notes.append(f"ARM kept as configured: AUX{arm.aux + 1} {lo}-{hi} us")
     if angle is None:
         slot = free.pop(0)
         client.request(msp.MSP_SET_MODE_RANGE, bytes([slot, BOX_ANGLE, setup.angle_aux, 16, 48]))  # 1300-2100 us
@@ -248,7 +256,7 @@ def apply_setup(client: msp.MspClient, setup: Setup, persist: bool = False) -> A
     )
 
     mix = bytearray(client.request(msp.MSP_MIXER_CONFIG))
-    if len(mix) > 1 and bool(mix[1]) != setup.yaw_motors_reversed:
+    if setup.yaw_motors_reversed is not None and len(mix) > 1 and bool(mix[1]) != setup.yaw_motors_reversed:
         mix[1] = int(setup.yaw_motors_reversed)
         client.request(msp.MSP_SET_MIXER_CONFIG, bytes(mix[:2]))
     if persist:

@@ -67,7 +67,13 @@ class AngleOuterLoop:
         )
 
     def sticks(
-        self, v_cmd_body: np.ndarray, yaw_rate_cmd: float, v_world: np.ndarray, yaw: float, dt: float, learn: bool = True
+        self,
+        v_cmd_body: np.ndarray,
+        yaw_rate_cmd: float,
+        v_world: np.ndarray,
+        yaw: float,
+        dt: float,
+        learn: bool = True,
     ) -> Sticks:
         """v_cmd_body: heading frame (x forward, y left, z up), m/s; yaw_rate_cmd: rad/s counter-clockwise."""
         cy, sy = math.cos(yaw), math.sin(yaw)

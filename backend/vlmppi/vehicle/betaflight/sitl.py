@@ -137,11 +137,12 @@ class SitlRig:
             "status_port": self.status_sock.getsockname()[1],
             "odometry_hz": self.cfg.sitl_odometry_hz,
         }
+        bridge_log = open(self.dir / "bridge.log", "w")  # noqa: SIM115 (the child keeps it open)
         self.bridge = subprocess.Popen(
             [sys.executable, "-m", "vlmppi.sim.betaflight_bridge", json.dumps(bridge_cfg)],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
-            stderr=open(self.dir / "bridge.log", "w"),
+            stderr=bridge_log,
             text=True,
             env=quiet_env(),
         )
@@ -174,10 +175,11 @@ class SitlRig:
 
     def _launch_sitl(self) -> None:
         (self.dir / "eeprom.bin").unlink(missing_ok=True)  # every boot from the firmware's defaults
+        out = open(self.dir / f"sitl-{self.boot_attempts}.log", "w")  # noqa: SIM115 (the child keeps it open)
         self.sitl = subprocess.Popen(
             [str(self.binary)],
             cwd=self.dir,
-            stdout=open(self.dir / f"sitl-{self.boot_attempts}.log", "w"),
+            stdout=out,
             stderr=subprocess.STDOUT,
             env=quiet_env(),
             start_new_session=True,
@@ -289,7 +291,13 @@ class BetaflightSitlVehicle(BetaflightVehicle):
         self.settings = settings
         try:
             super().__init__(
-                self.rig.client, self.rig.odometry, settings.betaflight, kind="betaflight-sitl", firmware_note="SITL"
+                self.rig.client,
+                self.rig.odometry,
+                settings.betaflight,
+                kind="betaflight-sitl",
+                firmware_note="SITL",
+                # the MuJoCo frame's props turn the other way from Betaflight's default (props in)
+                yaw_motors_reversed=True,
             )
             if self.odometry.wait(5.0) is None:
                 raise SitlError("no odometry from the physics bridge")

@@ -39,7 +39,15 @@ class VehicleError(RuntimeError):
 class BetaflightVehicle:
     kind = "betaflight"
 
-    def __init__(self, client: msp.MspClient, odometry, cfg, kind: str = "betaflight", firmware_note: str = ""):
+    def __init__(
+        self,
+        client: msp.MspClient,
+        odometry,
+        cfg,
+        kind: str = "betaflight",
+        firmware_note: str = "",
+        yaw_motors_reversed: bool | None = None,
+    ):
         self.client = client
         self.odometry = odometry
         self.cfg = cfg
@@ -56,6 +64,7 @@ class BetaflightVehicle:
             failsafe_delay_ds=max(1, round(cfg.failsafe_delay_s * 10)),
             failsafe_procedure=cfg.failsafe_procedure,
             failsafe_landing_time_s=cfg.failsafe_landing_time_s,
+            yaw_motors_reversed=yaw_motors_reversed,
         )
         self.applied = fc.apply_setup(client, setup, persist=cfg.persist_setup)
         self.outer = AngleOuterLoop.from_config(cfg, self.applied.angle_limit_deg, self.applied.yaw_rate_dps)
@@ -189,7 +198,8 @@ class BetaflightVehicle:
             sticks = self.outer.sticks(v_cmd, r_cmd, o.v, o.yaw, self.dt, learn=airborne)
         self._sticks = sticks
         if o is not None:
-            self.trace.append((now - self.epoch, float(o.p[2]), float(o.v[2]), self.outer.hover, sticks.throttle_us, mode))
+            z, vz = float(o.p[2]), float(o.v[2])
+            self.trace.append((now - self.epoch, z, vz, self.outer.hover, sticks.throttle_us, mode))
         arm = self._arm_switch and mode != "kill"
         aux = [self.applied.arm_us if arm else self.applied.disarm_us, self.applied.angle_us, 1500, 1500]
         self.client.send(msp.MSP_SET_RAW_RC, fc.rc_frame(sticks.as_list() + aux, self.rc_map))
@@ -198,7 +208,7 @@ class BetaflightVehicle:
     def _point_velocity(self, o: Odometry, p: np.ndarray, yaw: float) -> tuple[np.ndarray, float]:
         """A P loop to a point and heading, in the heading frame (what hold, takeoff and landing fly)."""
         e = np.asarray(p, dtype=float) - o.p
-        v_w = np.clip(1.2 * e, -0.8, 0.8)
+        v_w = np.clip(e * np.array([1.2, 1.2, 2.0]), -0.8, 0.8)
         cy, sy = math.cos(o.yaw), math.sin(o.yaw)
         v_b = np.array([cy * v_w[0] + sy * v_w[1], -sy * v_w[0] + cy * v_w[1], v_w[2]])
         err = math.atan2(math.sin(yaw - o.yaw), math.cos(yaw - o.yaw))
@@ -256,7 +266,9 @@ class BetaflightVehicle:
             self._wait(ready, timeout_s, "")
         except VehicleError:
             flags = ", ".join(self.fc_status(fresh=True).flags())
-            raise VehicleError(f"arming refused: the FC's arming-disable flags did not clear in {timeout_s:.0f} s: {flags}")
+            raise VehicleError(
+                f"arming refused: the FC's arming-disable flags did not clear in {timeout_s:.0f} s: {flags}"
+            ) from None
         o = self._odo()
         with self._lock:
             self._hold_p, self._hold_yaw = o.p.copy(), o.yaw
@@ -267,7 +279,7 @@ class BetaflightVehicle:
             flags = ", ".join(self.fc_status(fresh=True).flags())
             with self._lock:
                 self._arm_switch = False
-            raise VehicleError(f"the FC did not arm (flags: {flags or 'none'})")
+            raise VehicleError(f"the FC did not arm (flags: {flags or 'none'})") from None
         self.outer.hover = self.outer.hover0
         self._note("armed")
 
@@ -281,7 +293,7 @@ class BetaflightVehicle:
             self._mode = "climb"
         self._note(f"take off to z = {z_m:.2f} m")
         self._wait(
-            lambda: abs(self._odo().p[2] - z_m) < 0.1 and abs(self._odo().v[2]) < 0.2,
+            lambda: abs(self._odo().p[2] - z_m) < 0.15 and abs(self._odo().v[2]) < 0.2,
             timeout_s,
             f"take off: z = {z_m:.2f} m not reached in {timeout_s:.0f} s",
         )
