@@ -269,9 +269,9 @@ class BetaflightConfig(BaseModel):
         "udp:0.0.0.0:14540", description="where MAVLink ODOMETRY arrives (a VIO / LiDAR-odometry bridge)"
     )
     rc_rate_hz: float = Field(50.0, ge=10, le=200, description="MSP_SET_RAW_RC stream and outer-loop rate")
-    k_vel: float = Field(2.0, gt=0, description="velocity error -> acceleration [1/s]")
+    k_vel: float = Field(3.0, gt=0, description="velocity error -> acceleration [1/s]")
     k_vel_z: float = Field(2.5, gt=0, description="vertical velocity error -> acceleration [1/s]")
-    k_hover_i: float = Field(0.4, ge=0, description="hover-throttle estimate: integral of the vertical velocity error")
+    k_hover_i: float = Field(0.1, ge=0, description="hover-throttle estimate: integral of the vertical velocity error")
     hover_throttle: float = Field(0.55, gt=0, lt=1, description="first guess of the hover throttle (0..1)")
     tilt_max_deg: float = Field(25.0, gt=0, le=45, description="largest roll/pitch the outer loop asks for")
     a_max_z_mps2: float = Field(3.0, gt=0)

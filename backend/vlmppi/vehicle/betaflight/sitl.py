@@ -49,6 +49,20 @@ class SitlError(RuntimeError):
     pass
 
 
+def _realtime_priority():
+    """preexec for the firmware and the physics: they run in real time, so they get the priority the
+    companion gave up (a companion started with `nice -n 5` runs them at nice 0, where allowed)."""
+    target = max(0, os.getpriority(os.PRIO_PROCESS, 0) - 5)
+
+    def apply():
+        try:
+            os.setpriority(os.PRIO_PROCESS, 0, target)
+        except OSError:
+            pass  # not allowed (not root): they keep the companion's niceness
+
+    return apply
+
+
 def quiet_env() -> dict:
     """One thread per numeric library: two processes spinning OpenMP threads slow each other 4-18x."""
     return dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
@@ -145,6 +159,7 @@ class SitlRig:
             stderr=bridge_log,
             text=True,
             env=quiet_env(),
+            preexec_fn=_realtime_priority(),
         )
         ready = self.bridge.stdout.readline().strip()
         if ready != "ready":
@@ -183,6 +198,7 @@ class SitlRig:
             stderr=subprocess.STDOUT,
             env=quiet_env(),
             start_new_session=True,
+            preexec_fn=_realtime_priority(),
         )
 
     def _connect_msp(self, timeout_s: float) -> msp.MspClient:

@@ -29,6 +29,7 @@ from .outer_loop import AngleOuterLoop, Sticks, centred
 log = logging.getLogger(__name__)
 
 COMMAND_STALE_S = 0.5
+SPOOL_UP_PER_S = 0.12  # throttle ramp while waiting for lift-off
 STATUS_PERIOD_S = 0.1  # MSP_STATUS_EX poll (armed, modes, flags)
 
 
@@ -81,6 +82,7 @@ class BetaflightVehicle:
         self._hold_p: np.ndarray | None = None
         self._hold_yaw = 0.0
         self._target_z = 0.0
+        self._lifted = False
         self._sticks: Sticks = centred()
         self._status: fc.FcStatus | None = None
         self._status_t: float | None = None
@@ -190,11 +192,20 @@ class BetaflightVehicle:
             elif mode == "climb":
                 v_cmd, r_cmd = self._point_velocity(o, np.array([hold_p[0], hold_p[1], target_z]), hold_yaw)
                 v_cmd[2] = float(np.clip(v_cmd[2], -self.cfg.takeoff_speed_mps, self.cfg.takeoff_speed_mps))
+                if not self._lifted:
+                    # spool up slowly until the drone leaves the ground: the throttle it lifts at is the first
+                    # real hover estimate (an integrator winding up on the ground would overshoot by metres)
+                    if o.p[2] > hold_p[2] + 0.04 or o.v[2] > 0.15:
+                        self._lifted = True
+                        self.outer.hover *= 0.92  # the lift-off is seen late (motor lag, RC smoothing)
+                        self._note(f"lift-off at throttle {self.outer.hover:.2f}")
+                    else:
+                        self.outer.hover = min(self.outer.hover + SPOOL_UP_PER_S * self.dt, 0.9)
             elif mode == "descend":
                 v_cmd, r_cmd = self._point_velocity(o, hold_p, hold_yaw)
                 v_cmd[2] = -self.cfg.land_speed_mps
             # learn the hover throttle only in the air (on the ground the velocity error means nothing)
-            airborne = self.armed and (mode != "descend" or abs(o.v[2]) > 0.05)
+            airborne = self.armed and self._lifted and (mode != "descend" or abs(o.v[2]) > 0.05)
             sticks = self.outer.sticks(v_cmd, r_cmd, o.v, o.yaw, self.dt, learn=airborne)
         self._sticks = sticks
         if o is not None:
@@ -208,7 +219,7 @@ class BetaflightVehicle:
     def _point_velocity(self, o: Odometry, p: np.ndarray, yaw: float) -> tuple[np.ndarray, float]:
         """A P loop to a point and heading, in the heading frame (what hold, takeoff and landing fly)."""
         e = np.asarray(p, dtype=float) - o.p
-        v_w = np.clip(e * np.array([1.2, 1.2, 2.0]), -0.8, 0.8)
+        v_w = np.clip(1.2 * e, -0.8, 0.8)
         cy, sy = math.cos(o.yaw), math.sin(o.yaw)
         v_b = np.array([cy * v_w[0] + sy * v_w[1], -sy * v_w[0] + cy * v_w[1], v_w[2]])
         err = math.atan2(math.sin(yaw - o.yaw), math.cos(yaw - o.yaw))
@@ -259,15 +270,19 @@ class BetaflightVehicle:
             self._mode, self._arm_switch = "idle", False
 
         def ready():
-            flags = set(self.fc_status(fresh=True).flags()) - {"ARM_SWITCH"}
+            try:
+                flags = set(self.fc_status(fresh=True).flags()) - {"ARM_SWITCH"}
+            except VehicleError:
+                return False  # no status this time: ask again until the deadline
             return not flags
 
         try:
             self._wait(ready, timeout_s, "")
         except VehicleError:
-            flags = ", ".join(self.fc_status(fresh=True).flags())
+            st = self._status
+            why = ", ".join(st.flags()) if st is not None else f"no status ({self.client.error or 'no answer'})"
             raise VehicleError(
-                f"arming refused: the FC's arming-disable flags did not clear in {timeout_s:.0f} s: {flags}"
+                f"arming refused: the FC's arming-disable flags did not clear in {timeout_s:.0f} s: {why}"
             ) from None
         o = self._odo()
         with self._lock:
@@ -280,7 +295,8 @@ class BetaflightVehicle:
             with self._lock:
                 self._arm_switch = False
             raise VehicleError(f"the FC did not arm (flags: {flags or 'none'})") from None
-        self.outer.hover = self.outer.hover0
+        self.outer.hover = 0.5 * self.outer.hover0  # takeoff spools up from here
+        self._lifted = False
         self._note("armed")
 
     def takeoff(self, z_m: float, timeout_s: float = 20.0) -> None:
@@ -295,7 +311,8 @@ class BetaflightVehicle:
         self._wait(
             lambda: abs(self._odo().p[2] - z_m) < 0.15 and abs(self._odo().v[2]) < 0.2,
             timeout_s,
-            f"take off: z = {z_m:.2f} m not reached in {timeout_s:.0f} s",
+            f"take off: z = {z_m:.2f} m not reached in {timeout_s:.0f} s (at {self._odo().p[2]:.2f} m, "
+            f"flags: {', '.join(self.status().flags) or 'none'})",
         )
         with self._lock:
             self._hold_p = np.array([self._hold_p[0], self._hold_p[1], z_m])
