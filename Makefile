@@ -13,6 +13,8 @@ $(VENV)/.installed: pyproject.toml
 	@$(PYTHON) -m uv --version >/dev/null 2>&1 || $(PYTHON) -m pip install -q uv
 	@[ -x $(BIN)/python ] || $(UV) venv -q $(VENV) -p $(PYTHON)
 	$(UV) pip install -q -p $(BIN)/python -e '.[test]'
+	@# the Betaflight SITL (--vehicle betaflight-sitl), built once into the venv; says so when no compiler exists
+	$(BIN)/python -m vlmppi.vehicle.betaflight.firmware
 	@touch $@
 
 test: setup

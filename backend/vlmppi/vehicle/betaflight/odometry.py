@@ -111,11 +111,10 @@ class MavlinkOdometry:
         return self._latest
 
     def wait(self, timeout_s: float) -> Odometry | None:
-        """The next sample (or None after timeout_s)."""
+        """The latest sample, waiting up to timeout_s for the first one (None if none came)."""
         with self._new:
-            before = self._latest
-            self._new.wait_for(lambda: self._latest is not before, timeout=timeout_s)
-            return self._latest if self._latest is not before else None
+            self._new.wait_for(lambda: self._latest is not None, timeout=timeout_s)
+            return self._latest
 
     def age_s(self) -> float | None:
         o = self._latest

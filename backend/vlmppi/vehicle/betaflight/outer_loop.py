@@ -48,6 +48,9 @@ class AngleOuterLoop:
         self.k_vel, self.k_vel_z, self.k_hover_i = k_vel, k_vel_z, k_hover_i
         self.hover = hover_throttle
         self.hover0 = hover_throttle
+        # where the learnt hover may go: narrowed around the lift-off throttle once it is known (an
+        # integrator free to wander drives a slow vertical oscillation through the loop's delays)
+        self.hover_band = (0.08, 0.9)
         self.tilt_max = math.radians(min(tilt_max_deg, angle_limit_deg))
         self.a_max_z = a_max_z_mps2
         self.angle_limit = math.radians(angle_limit_deg)
@@ -82,8 +85,9 @@ class AngleOuterLoop:
         e = np.asarray(v_cmd_body, dtype=float) - v_h
         a_fwd, a_left = self.k_vel * e[0], self.k_vel * e[1]
         a_z = float(np.clip(self.k_vel_z * e[2], -self.a_max_z, self.a_max_z))
-        if learn:  # the vertical velocity error that remains is the hover throttle's error
-            self.hover = float(np.clip(self.hover + self.k_hover_i * e[2] * dt, 0.08, 0.9))
+        if learn and abs(e[2]) < 0.5:  # the small vertical velocity error that remains is the hover's error
+            lo, hi = self.hover_band
+            self.hover = float(np.clip(self.hover + self.k_hover_i * e[2] * dt, lo, hi))
         # thrust vector (per unit mass) [a_fwd, a_left, g + a_z]; its tilt is the attitude ANGLE mode holds
         up = max(G + a_z, 0.3 * G)
         pitch = math.atan2(a_fwd, up)  # nose down to accelerate forward

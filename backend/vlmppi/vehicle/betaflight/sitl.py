@@ -4,8 +4,9 @@ Three processes: the SITL (the flight controller, its own folder for eeprom.bin)
 (sim/betaflight_bridge.py: rigid body and rotors at 1 kHz, FDM out, motors in, ODOMETRY to us) and this
 one (the companion: MSP over TCP 5761, the outer loop, the planner). The firmware's failure modes on a
 busy machine are handled here:
-- an FDM packet before TCP 5761 accepts can crash the firmware: the bridge sends none until we have
-  connected to 5761 and told it ``go``;
+- an FDM packet before TCP 5761 accepts can crash the firmware (its sensors are not initialised yet): the
+  bridge sends none until we have connected to 5761, the firmware's main loop has answered an MSP request
+  (TCP 5761 opens midway through init(); MSP is answered only once init() is done) and we told it ``go``;
 - about one boot in eight stalls (the PID loop never runs: cycle time 0): a boot is healthy once
   MSP_STATUS_EX reports a cycle time > 0 and motor packets flow back; otherwise the SITL is killed and
   started again (``sitl_boot_attempts``), each restart logged;
@@ -103,7 +104,9 @@ def ground_below(model: mujoco.MjModel, data: mujoco.MjData, p: np.ndarray, excl
 class SitlRig:
     """The SITL process and the physics bridge, booted healthy. ``client`` is the MSP link (TCP 5761)."""
 
-    def __init__(self, scene, settings, yaw: float, start: np.ndarray | None = None):
+    def __init__(self, scene, settings, yaw: float, start: np.ndarray | None = None, on_launch=None):
+        """on_launch(attempt, process): called after each SITL launch (fault injection in the tests)."""
+        self.on_launch = on_launch
         self.cfg = settings.betaflight
         self.binary = find_binary(self.cfg.sitl_binary)
         self.lock = SitlLock()
@@ -213,6 +216,20 @@ class SitlRig:
                     raise SitlError(f"the SITL's TCP {MSP_PORT} did not accept in {timeout_s:.0f} s") from None
                 time.sleep(0.05)
 
+    def _wait_for_main_loop(self, client: msp.MspClient, timeout_s: float) -> None:
+        """TCP 5761 accepts midway through the firmware's init(); an MSP answer comes from the scheduler,
+        which runs only once init() is done. FDM packets go out after that, never during init."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            try:
+                client.request(msp.MSP_API_VERSION, timeout_s=0.3)
+                return
+            except msp.MspError as e:
+                if time.monotonic() > deadline:
+                    raise SitlError(
+                        f"the SITL accepted TCP {MSP_PORT} but its main loop does not answer ({e})"
+                    ) from None
+
     def boot_is_healthy(self, client: msp.MspClient, timeout_s: float) -> tuple[bool, str]:
         """The PID loop runs (cycle time > 0) and motor packets come back for our FDM packets."""
         deadline = time.monotonic() + timeout_s
@@ -237,10 +254,13 @@ class SitlRig:
         while True:
             self.boot_attempts += 1
             self._launch_sitl()
+            if self.on_launch is not None:
+                self.on_launch(self.boot_attempts, self.sitl)
             client = None
             try:
-                client = self._connect_msp(timeout_s=10.0)
-                self._tell_bridge("go")  # only now: FDM before TCP 5761 accepts can crash the firmware
+                client = self._connect_msp(timeout_s=self.cfg.sitl_boot_timeout_s + 4.0)
+                self._wait_for_main_loop(client, timeout_s=5.0)
+                self._tell_bridge("go")  # only now: FDM during the firmware's init can crash or stall it
                 ok, why = self.boot_is_healthy(client, self.cfg.sitl_boot_timeout_s)
             except SitlError as e:
                 ok, why = False, str(e)
@@ -302,8 +322,8 @@ class BetaflightSitlVehicle(BetaflightVehicle):
     """BetaflightVehicle on the SITL rig, plus what only a simulator knows: contacts, and the FPV image
     rendered from the odometry pose."""
 
-    def __init__(self, scene, settings, yaw: float = 0.0, start: np.ndarray | None = None):
-        self.rig = SitlRig(scene, settings, yaw, start)
+    def __init__(self, scene, settings, yaw: float = 0.0, start: np.ndarray | None = None, on_launch=None):
+        self.rig = SitlRig(scene, settings, yaw, start, on_launch=on_launch)
         self.settings = settings
         try:
             super().__init__(

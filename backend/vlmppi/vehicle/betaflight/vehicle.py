@@ -198,6 +198,7 @@ class BetaflightVehicle:
                     if o.p[2] > hold_p[2] + 0.04 or o.v[2] > 0.15:
                         self._lifted = True
                         self.outer.hover *= 0.92  # the lift-off is seen late (motor lag, RC smoothing)
+                        self.outer.hover_band = (0.85 * self.outer.hover, 1.15 * self.outer.hover)
                         self._note(f"lift-off at throttle {self.outer.hover:.2f}")
                     else:
                         self.outer.hover = min(self.outer.hover + SPOOL_UP_PER_S * self.dt, 0.9)
@@ -296,6 +297,7 @@ class BetaflightVehicle:
                 self._arm_switch = False
             raise VehicleError(f"the FC did not arm (flags: {flags or 'none'})") from None
         self.outer.hover = 0.5 * self.outer.hover0  # takeoff spools up from here
+        self.outer.hover_band = (0.08, 0.9)
         self._lifted = False
         self._note("armed")
 
