@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import logging
 import math
+import sys
 import threading
 import time
 from collections import deque
@@ -71,6 +72,9 @@ class BetaflightVehicle:
         self.outer = AngleOuterLoop.from_config(cfg, self.applied.angle_limit_deg, self.applied.yaw_rate_dps)
         self.dt = 1.0 / cfg.rc_rate_hz
         self.epoch = time.monotonic()
+        # the planner holds the GIL between torch ops; the RC and odometry threads must get it within 1 ms,
+        # not the default 5 ms (a late odometry sample is a delay inside the outer loop)
+        sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
         self._lock = threading.Lock()
         # what the control thread flies: "idle" (disarmed, sticks low), "velocity" (the loop's commands),
         # "hold" (a point), "climb"/"descend" (takeoff and landing), "kill" (arm switch off)
