@@ -211,3 +211,55 @@ record:
   flush_s: 1.0
   # query overlays encoded for the record
   jpeg_quality: 80
+betaflight:
+  # MSP link: tcp:HOST:PORT or a serial device (/dev/ttyACM0)
+  connect: tcp:127.0.0.1:5761
+  # where MAVLink ODOMETRY arrives (a VIO / LiDAR-odometry bridge)
+  odometry: udp:0.0.0.0:14540
+  # MSP_SET_RAW_RC stream and outer-loop rate
+  rc_rate_hz: 50.0
+  # velocity error -> acceleration [1/s]
+  k_vel: 3.0
+  # vertical velocity error -> acceleration [1/s]
+  k_vel_z: 4.0
+  # hover-throttle estimate: integral of the vertical velocity error
+  k_hover_i: 0.05
+  # first guess of the hover throttle (0..1)
+  hover_throttle: 0.55
+  # largest roll/pitch the outer loop asks for
+  tilt_max_deg: 25.0
+  a_max_z_mps2: 3.0
+  # rates set on the FC (ACTUAL, linear)
+  roll_pitch_rate_dps: 300
+  yaw_rate_dps: 200
+  # ANGLE mode: full stick = this tilt
+  angle_limit_deg: 45
+  # ANGLE mode's attitude gain (PID_LEVEL P) set on the FC
+  level_p: 70
+  # RC loss: sticks held this long (stage 1)
+  failsafe_delay_s: 0.5
+  # then this (stage 2)
+  failsafe_procedure: AUTO-LAND
+  # AUTO-LAND disarms after this at most
+  failsafe_landing_time_s: 20
+  # no MSP answer for this long: link lost
+  link_timeout_s: 0.5
+  # no odometry for this long: the outer loop levels out
+  odometry_timeout_s: 0.3
+  takeoff_speed_mps: 0.5
+  land_speed_mps: 0.4
+  # write the setup to the FC's EEPROM (default: RAM only)
+  persist_setup: false
+  # the SITL executable; default: the one `make setup` built
+  sitl_binary: null
+  # a boot whose PID loop has not run by then is restarted
+  sitl_boot_timeout_s: 6.0
+  sitl_boot_attempts: 4
+  # physics and FDM packets to the SITL
+  sitl_fdm_rate_hz: 1000.0
+  # rotor spin-up time constant in the SITL's physics
+  sitl_motor_tau_s: 0.02
+  # ODOMETRY from the SITL's physics
+  sitl_odometry_hz: 100.0
+  # latitude, longitude, altitude of the SITL's virtual GPS origin
+  sitl_home: [47.397742, 8.545594, 488.0]

@@ -57,6 +57,41 @@ def room(tmp_path, settings):
     return load_scene(str(path), settings.world.scenes_dir, start="0,0,1.0", goal="2.5,0,1.0")
 
 
+def test_arm_and_a_short_flight_through_the_firmware(settings, room):
+    """Arm once the flags clear, take off, fly 1 m forward and 0.5 m left by body-velocity commands (the
+    PID's interface), hold, land, disarm: the firmware flies every metre of it."""
+    from vlmppi.vehicle.betaflight.sitl import BetaflightSitlVehicle
+
+    v = BetaflightSitlVehicle(room, settings)
+    try:
+        st = v.status()
+        assert st.firmware == "Betaflight 4.6.0 (SITL)" and not st.armed and st.link_ok
+        v.arm()
+        assert v.status().armed and "ANGLE" in v.status().autopilot_mode
+        v.takeoff(1.0)
+        v.start_mission()
+        z = []
+        for _ in range(60):  # ~3 s of 0.5 m/s forward
+            v.command(np.array([0.5, 0.0, 0.0]), 0.0)
+            v.advance(0.05)
+            z.append(v.state().p[2])
+        for _ in range(40):  # ~2 s of 0.3 m/s to the left
+            v.command(np.array([0.0, 0.3, 0.0]), 0.0)
+            v.advance(0.05)
+            z.append(v.state().p[2])
+        v.hold()
+        time.sleep(1.0)
+        p = v.state().p
+        assert p[0] > 0.8 and p[1] > 0.25, p  # it went forward, then left (our frame: y is left)
+        assert min(z) > 0.4  # it stayed in the air (velocity commands only: no altitude feedback here)
+        assert not v.collided()
+        v.land()
+        assert not v.status().armed and v.state().p[2] < 0.1
+    finally:
+        v.close()
+
+
+@pytest.mark.slow
 def test_short_mission_flown_by_the_firmware(settings, room):
     """Arm, take off to the start, fly the mission with the planner and the PID, the SITL flying; land."""
     from vlmppi.runtime.flight import fly_mode

@@ -219,7 +219,8 @@ class BetaflightVehicle:
         arm = self._arm_switch and mode != "kill"
         aux = [self.applied.arm_us if arm else self.applied.disarm_us, self.applied.angle_us, 1500, 1500]
         self.client.send(msp.MSP_SET_RAW_RC, fc.rc_frame(sticks.as_list() + aux, self.rc_map))
-        self._sent.append(now)
+        with self._lock:
+            self._sent.append(now)
 
     def _point_velocity(self, o: Odometry, p: np.ndarray, yaw: float) -> tuple[np.ndarray, float]:
         """A P loop to a point and heading, in the heading frame (what hold, takeoff and landing fly)."""
@@ -352,10 +353,17 @@ class BetaflightVehicle:
         self._wait(landed, timeout_s, f"land: still descending after {timeout_s:.0f} s")
         self.disarm("landed")
 
-    def disarm(self, why: str = "disarm") -> None:
+    def disarm(self, why: str = "disarm", wait_s: float = 2.0) -> None:
+        """ARM switch off; returns once the FC reports disarmed (or after wait_s)."""
         with self._lock:
             self._mode, self._arm_switch = "idle", False
         self._note(why)
+        deadline = time.monotonic() + wait_s
+        while self.armed and self.client.alive and time.monotonic() < deadline:
+            try:
+                self.fc_status(fresh=True)
+            except VehicleError:
+                break
 
     def emergency_stop(self) -> None:
         """Motors off now (the ARM switch off): the drone falls. For a drone that is already down or
@@ -380,7 +388,8 @@ class BetaflightVehicle:
             flags = [*flags, "ODOMETRY_LOST"]
         if not link_ok:
             flags = [*flags, "MSP_LINK_LOST"]
-        sent = [t for t in self._sent if now - t < 1.0]
+        with self._lock:
+            sent = [t for t in self._sent if now - t < 1.0]
         return VehicleStatus(
             kind=self.kind,
             armed=fc.BOX_ARM in boxes,
@@ -397,7 +406,6 @@ class BetaflightVehicle:
         """Stop streaming RC (an armed FC then runs its failsafe) and close the link and the odometry."""
         if self.armed:
             self.disarm("closing the vehicle while armed: disarmed")
-            time.sleep(3 * self.dt)
         self._stop.set()
         self._thread.join(timeout=2.0)
         self._status_thread.join(timeout=2.0)
