@@ -157,11 +157,11 @@ def test_outer_loop_stick_directions_and_hover():
 
 
 def test_outer_loop_learns_the_hover_throttle():
-    # sinking at 0.5 m/s while asked to hold: the estimate rises by k_i * 0.5 per second (0.1 * 0.5 * 1 s)
+    # sinking at 0.4 m/s while asked to hold: the estimate rises by k_i * 0.4 per second (0.1 * 0.4 * 1 s)
     ol = _loop()
     for _ in range(50):
-        ol.sticks(np.zeros(3), 0.0, np.array([0, 0, -0.5]), 0.0, 0.02)
-    assert ol.hover == pytest.approx(0.6 + 0.05, abs=1e-9)
+        ol.sticks(np.zeros(3), 0.0, np.array([0, 0, -0.4]), 0.0, 0.02)
+    assert ol.hover == pytest.approx(0.6 + 0.04, abs=1e-9)
 
 
 def test_status_ex_decoding():
