@@ -293,6 +293,11 @@ class BetaflightConfig(BaseModel):
     sitl_fdm_rate_hz: float = Field(1000.0, ge=500, le=4000, description="physics and FDM packets to the SITL")
     sitl_motor_tau_s: float = Field(0.02, ge=0, description="rotor spin-up time constant in the SITL's physics")
     sitl_odometry_hz: float = Field(100.0, gt=0, le=500, description="ODOMETRY from the SITL's physics")
+    sitl_realtime: bool = Field(
+        False,
+        description="the SITL's simulated time paced to real time (serve sets it); off: stepped by the flight "
+        "loop, as fast as physics, firmware and planner allow (fly)",
+    )
     sitl_home: tuple[float, float, float] = Field(
         (47.397742, 8.545594, 488.0), description="latitude, longitude, altitude of the SITL's virtual GPS origin"
     )

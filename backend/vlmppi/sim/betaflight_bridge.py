@@ -1,19 +1,21 @@
-"""MuJoCo physics for the Betaflight SITL: rigid body and rotors at 1 kHz in real time, in its own process.
+"""MuJoCo physics for the Betaflight SITL: rigid body and rotors at 1 kHz, in its own process, in lockstep
+with the firmware.
 
-The SITL (real firmware) is the flight controller. Each physics millisecond this process sends it one
-``fdm_packet`` (gyro, specific force, attitude, velocity, position, pressure) on UDP 9003 and applies the
-motor outputs it answers with (``servo_packet`` from UDP 9002). Odometry goes to the companion as MAVLink
-ODOMETRY over UDP, as a VIO or LiDAR-odometry bridge would send it; contacts and rates as a status line.
+The SITL (real firmware, built with the lockstep patch of vehicle/betaflight/firmware.py) is the flight
+controller; its clock is the timestamp of our newest ``fdm_packet``. Each physics millisecond this process
+sends one (gyro, specific force, attitude, velocity, position, pressure; UDP 9003), waits for the one
+``servo_packet`` the firmware answers it with (UDP 9002: its PID loop ran at that time), applies those motors
+and steps. So this process owns time: the firmware sees exactly the simulated time, however slowly the
+machine runs it. Odometry goes to the companion as MAVLink ODOMETRY over UDP (as a VIO or LiDAR-odometry
+bridge would send it); contacts, counters and the real-time factor as a JSON status datagram.
 
-Run by ``vehicle.betaflight.sitl`` as ``python -m vlmppi.sim.betaflight_bridge CONFIG_JSON``; it sends no
-FDM packet before the line ``go`` arrives on stdin (the launcher sends it once the SITL's TCP 5761
-accepts: an FDM packet before that can crash the firmware) and exits when stdin closes.
-
-Clock: the SITL rescales its clock by (timestamp delta) / (arrival delta) of consecutive packets when the
-timestamp delta is below 20 ms. On a busy machine two packets can arrive microseconds apart, and the ratio
-jumps 4-1000x (RX loss, failsafe, a disarm mid-air). The timestamps here advance by ``FDM_TIMESTAMP_STEP_S``
-per packet, above that threshold, so the firmware never rescales and its clock stays at 1x real time
-(the timestamp feeds nothing else in the SITL: see ``updateState`` in src/platform/SIMULATOR/sitl.c).
+Run by ``vehicle.betaflight.sitl`` as ``python -m vlmppi.sim.betaflight_bridge CONFIG_JSON``. Lines on stdin:
+- ``go``: free-run, paced to real time at most (boot, the FC setup over MSP: the firmware needs time to pass
+  to answer MSP). Nothing is sent before it: an FDM packet during the firmware's init can crash it;
+- ``lockstep``: stop free-running; time advances only on a request on the control port (UDP, ``<q`` target
+  time in microseconds): physics steps up to it as fast as the firmware answers, then sends ODOMETRY (its
+  ``time_usec`` is the time reached: the companion's acknowledgement) and a status datagram;
+- ``pause``: no FDM (the SITL is being restarted); stdin closed: exit.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from ..vehicle import frames
 FDM_FORMAT = "<d3d3d4d3d3dd"  # timestamp, gyro FRD, specific force FRD, quat NED<-FRD (wxyz), vel, pos, pressure
 FDM_SIZE = struct.calcsize(FDM_FORMAT)  # 144
 SERVO_FORMAT = "<4f"
-FDM_TIMESTAMP_STEP_S = 0.05  # > the SITL's 0.02 s threshold: its clock ratio is never recomputed (stays 1)
+SERVO_REPLY_TIMEOUT_S = 0.1  # no servo packet for an FDM packet by then: a missed reply (stall or restart)
 # servo_packet order is ArduPilot's quad-X (front-right, rear-left, front-left, rear-right: sitl.c remaps
 # Betaflight's motors 1-4 to it); ours (sim/quadrotor.py ROTORS) is front-right, front-left, back-left, back-right
 SERVO_TO_ROTOR = (0, 2, 1, 3)
@@ -106,25 +108,30 @@ class Bridge:
         self.odometry_addr = ("127.0.0.1", int(cfg["odometry_port"]))
         self.status_addr = ("127.0.0.1", int(cfg["status_port"]))
         self.odometry_every = max(1, round(1.0 / (float(cfg["odometry_hz"]) * self.dt)))
-        self.max_catchup_steps = int(cfg.get("max_catchup_steps", 50))
         self.fdm = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.pwm = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.pwm.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         self.pwm.bind(("127.0.0.1", PORT_PWM))
         self.pwm.setblocking(False)
+        self.control = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)  # lockstep requests from the companion
+        self.control.bind(("127.0.0.1", int(cfg.get("control_port", 0))))
+        self.control_port = self.control.getsockname()[1]
         self.out = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         from pymavlink.dialects.v20 import common as mavlink
 
         self.mavlink = mavlink
         self.mav = mavlink.MAVLink(None, srcSystem=1, srcComponent=mavlink.MAV_COMP_ID_VISUAL_INERTIAL_ODOMETRY)
         self.stop = threading.Event()
-        self.go = threading.Event()
+        self.go = threading.Event()  # FDM packets may flow (the firmware's init is done)
+        self.lockstep = threading.Event()  # time advances only on the companion's requests
+        self.wake = threading.Event()  # a word arrived on stdin
         # counters for the status line
+        self.steps = 0
         self.fdm_sent = 0
         self.servo_received = 0
-        self.slips = 0  # times physics fell so far behind the wall clock that it skipped ahead
-        self.slipped_s = 0.0
-        self.stamp = 0.0
+        self.missed_replies = 0  # FDM packets the firmware did not answer within SERVO_REPLY_TIMEOUT_S
+        self.busy_s = 0.0  # wall time spent stepping (physics + the firmware's answers)
+        self.wall_start: float | None = None
 
     # --- physics --------------------------------------------------------------------------------------
 
@@ -163,26 +170,48 @@ class Bridge:
     # --- wire -----------------------------------------------------------------------------------------
 
     def send_fdm(self) -> None:
+        """The state now, stamped with the simulated time: the (patched) firmware's clock becomes it."""
         R, p, v, omega, f = self.body_state()
-        self.stamp += FDM_TIMESTAMP_STEP_S
-        pkt = fdm_packet(self.stamp, R, omega, f, p, v, self.home)
+        pkt = fdm_packet(float(self.data.time), R, omega, f, p, v, self.home)
         try:
             self.fdm.sendto(pkt, ("127.0.0.1", PORT_STATE))
             self.fdm_sent += 1
         except OSError:
             pass
 
-    def receive_motors(self) -> None:
+    def receive_motors(self, timeout_s: float) -> bool:
+        """The firmware's answer to the last FDM packet (older ones first are drained); False if none came."""
+        got = False
+        deadline = time.monotonic() + timeout_s
         while True:
             try:
                 data = self.pwm.recv(64)
             except (BlockingIOError, InterruptedError):
-                return
+                if got:
+                    return True
+                left = deadline - time.monotonic()
+                if left <= 0 or self.stop.is_set():
+                    return False
+                select.select([self.pwm], [], [], min(left, 0.02))
+                continue
             except OSError:
-                return
+                return got
             if len(data) >= 16:
                 self.motor_cmd = np.array(struct.unpack_from(SERVO_FORMAT, data), dtype=float)
                 self.servo_received += 1
+                got = True
+
+    def drain_motors(self) -> None:
+        """Throw away servo packets from an earlier boot (they answer nothing we sent)."""
+        self.receive_motors(0.0)
+
+    def tick(self) -> None:
+        """One simulated millisecond: FDM out, the firmware's motors back, physics steps."""
+        self.send_fdm()
+        if not self.receive_motors(SERVO_REPLY_TIMEOUT_S):
+            self.missed_replies += 1
+        self.physics_step()
+        self.steps += 1
 
     def send_odometry(self) -> None:
         """MAVLink ODOMETRY: pose in local NED, velocity and rates in body FRD (what a VIO bridge sends)."""
@@ -194,7 +223,7 @@ class Bridge:
         pos = frames.world_to_ned(p)
         nan21 = [float("nan")] * 21
         msg = m.MAVLink_odometry_message(
-            int(self.data.time * 1e6),
+            round(self.data.time * 1e6),
             m.MAV_FRAME_LOCAL_NED,
             m.MAV_FRAME_BODY_FRD,
             *map(float, pos),
@@ -218,8 +247,9 @@ class Bridge:
             "wall_s": round(wall_s, 4),
             "fdm_sent": self.fdm_sent,
             "servo_received": self.servo_received,
-            "slips": self.slips,
-            "slipped_s": round(self.slipped_s, 4),
+            "busy_s": round(self.busy_s, 4),
+            "missed_replies": self.missed_replies,
+            "lockstep": self.lockstep.is_set(),
             "motors": [round(float(x), 4) for x in self.motor_cmd],
             "contacts": self.contacts[-20:],
             "n_contacts": len(self.contacts),
@@ -230,53 +260,76 @@ class Bridge:
         except OSError:
             pass
 
-    # --- the real-time loop ---------------------------------------------------------------------------
+    # --- time ---------------------------------------------------------------------------------------
 
     def run(self) -> None:
-        """Physics time follows the wall clock from the start: each tick runs the steps that are due (a few
-        more after a late wake-up), then one FDM packet with the newest state. After a stall longer than
-        max_catchup_steps, physics skips ahead instead of sprinting, and the slip is counted."""
         status_every = max(1, round(0.05 / self.dt))
-        wall_start = wall0 = time.monotonic()
-        steps = 0
-        last_status = 0
         while not self.stop.is_set():
-            now = time.monotonic()
-            due = int((now - wall0) / self.dt) - steps
-            if due > self.max_catchup_steps:
-                self.slips += 1
-                self.slipped_s += (due - 1) * self.dt
-                wall0 += (due - 1) * self.dt
-                due = 1
-            self.receive_motors()
-            for _ in range(due):
-                self.physics_step()
-                steps += 1
-                if steps % self.odometry_every == 0:
-                    self.send_odometry()
-            if due and self.go.is_set():  # no FDM while the SITL is (re)booting: see the module docstring
-                self.send_fdm()
-            if steps - last_status >= status_every:
-                last_status = steps
-                self.send_status(now - wall_start)
-            target = wall0 + (steps + 1) * self.dt
-            pause = target - time.monotonic()
+            if not self.go.is_set():  # before the firmware's init is done, or while it restarts
+                self.wake.wait(0.05)
+                self.wake.clear()
+                continue
+            if self.wall_start is None:
+                self.wall_start = time.monotonic()
+            if self.lockstep.is_set():
+                self._serve_requests()
+            else:
+                self._free_run(status_every)
+
+    def _free_run(self, status_every: int) -> None:
+        """Paced to real time at most; slower when the machine is (the firmware's clock follows physics)."""
+        wall0, step0 = time.monotonic(), self.steps
+        while self.go.is_set() and not self.lockstep.is_set() and not self.stop.is_set():
+            t0 = time.monotonic()
+            self.tick()
+            self.busy_s += time.monotonic() - t0
+            if self.steps % self.odometry_every == 0:
+                self.send_odometry()
+            if self.steps % status_every == 0:
+                self.send_status(time.monotonic() - self.wall_start)
+            pause = wall0 + (self.steps - step0) * self.dt - time.monotonic()
             if pause > 0:
-                # wake on a motor packet or at the next physics tick, whichever is first
-                select.select([self.pwm], [], [], pause)
+                time.sleep(pause)
+            elif pause < -0.2:
+                wall0, step0 = time.monotonic(), self.steps  # behind: go on from here, no sprint
+
+    def _serve_requests(self) -> None:
+        self.control.settimeout(0.05)
+        while self.go.is_set() and self.lockstep.is_set() and not self.stop.is_set():
+            try:
+                data, addr = self.control.recvfrom(64)
+            except TimeoutError:
+                continue
+            except OSError:
+                return
+            if len(data) < 8:
+                continue
+            (target_us,) = struct.unpack_from("<q", data)
+            t0 = time.monotonic()
+            dt_us = self.dt * 1e6
+            while round(self.data.time * 1e6) < target_us - dt_us / 2 and not self.stop.is_set():
+                self.tick()
+            self.busy_s += time.monotonic() - t0
+            self.send_status(time.monotonic() - self.wall_start)
+            self.send_odometry()  # last: its time_usec tells the companion the step is done
 
 
 def _watch_stdin(bridge: Bridge) -> None:
     for line in sys.stdin:
         word = line.strip()
         if word == "go":
+            bridge.drain_motors()
             bridge.go.set()
+        elif word == "lockstep":
+            bridge.lockstep.set()
         elif word == "pause":
             bridge.go.clear()
             bridge.motor_cmd = np.zeros(4)  # the FC that drove them is gone
         elif word == "quit":
             break
+        bridge.wake.set()
     bridge.stop.set()  # stdin closed: the launcher is gone
+    bridge.wake.set()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -287,7 +340,7 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as e:
         print(f"betaflight bridge: cannot bind UDP {PORT_PWM} (another simulator running?): {e}", file=sys.stderr)
         return 3
-    print("ready", flush=True)
+    print(f"ready {bridge.control_port}", flush=True)
     threading.Thread(target=_watch_stdin, args=(bridge,), daemon=True).start()
     try:
         bridge.run()

@@ -105,6 +105,23 @@ def decode_status_ex(p: bytes) -> FcStatus:
 
 
 @dataclass
+class BatteryState:
+    cell_count: int  # 0: no battery detected
+    capacity_mah: int
+    mah_drawn: int
+    amperage_a: float
+    voltage_v: float
+
+
+def decode_battery_state(p: bytes) -> BatteryState:
+    """MSP_BATTERY_STATE (src/main/msp/msp.c): cells u8, capacity u16, legacy 0.1 V u8, mAh u16, 0.01 A s16,
+    alerts u8, then the voltage in 0.01 V u16 (4.x)."""
+    cells, capacity, legacy_dv, mah, amps = struct.unpack_from("<BHBHh", p, 0)
+    volts = struct.unpack_from("<H", p, 9)[0] / 100.0 if len(p) >= 11 else legacy_dv / 10.0
+    return BatteryState(cells, capacity, mah, amps / 100.0, volts)
+
+
+@dataclass
 class ModeRange:
     slot: int
     box: int  # permanent id

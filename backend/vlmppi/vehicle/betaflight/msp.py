@@ -1,11 +1,13 @@
 """MSP (MultiWii Serial Protocol) as Betaflight speaks it: v1 and v2 frames, a client over TCP or serial.
 
-A request is answered by a frame with the same command ('>' ok, '!' refused). The client is synchronous:
-one request in flight at a time, under a lock, so a control thread and a status poll can share it.
+A request is answered by a frame with the same command ('>' ok, '!' refused). ``request`` is synchronous:
+one request in flight at a time, under a lock. A control loop that must not wait for a round trip sends
+and has the answers handed to a listener (``listen``) on the reader's thread.
 """
 
 from __future__ import annotations
 
+import logging
 import socket
 import struct
 import threading
@@ -41,6 +43,7 @@ MSP_RC_TUNING = 111
 MSP_PID = 112
 MSP_BOXNAMES = 116
 MSP_BOXIDS = 119
+MSP_BATTERY_STATE = 130
 MSP_STATUS_EX = 150
 MSP_SET_RAW_RC = 200
 MSP_SET_PID = 202
@@ -224,6 +227,10 @@ class MspClient:
         self._answer: MspFrame | None = None
         self._answered = threading.Event()
         self.last_reply_monotonic: float | None = None
+        # the time of the last answer on the owner's clock (a vehicle in simulated time sets its own)
+        self.clock = time.monotonic
+        self.last_reply_t: float | None = None
+        self._listeners: dict[int, object] = {}
         self.replies = 0
         self.error: str | None = None  # why the link died, once it has
         self.closed = False
@@ -251,10 +258,21 @@ class MspClient:
                 if frame.direction == "<":
                     continue  # an echo (a loopback or a bridge): not an answer
                 self.last_reply_monotonic = time.monotonic()
+                self.last_reply_t = self.clock()
                 self.replies += 1
                 if frame.cmd == self._waiting:
                     self._answer = frame
                     self._answered.set()
+                listener = self._listeners.get(frame.cmd)
+                if listener is not None:
+                    try:
+                        listener(frame)
+                    except Exception:  # a listener's bug must not kill the link's reader
+                        logging.getLogger(__name__).exception("MSP listener for command %d failed", frame.cmd)
+
+    def listen(self, cmd: int, fn) -> None:
+        """fn(frame) for every answer to cmd (called on the reader's thread: keep it short)."""
+        self._listeners[cmd] = fn
 
     def _write(self, data: bytes) -> None:
         if not self.alive:

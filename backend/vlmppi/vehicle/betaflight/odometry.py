@@ -116,6 +116,14 @@ class MavlinkOdometry:
             self._new.wait_for(lambda: self._latest is not None, timeout=timeout_s)
             return self._latest
 
+    def wait_newer(self, time_usec: int, timeout_s: float) -> Odometry | None:
+        """The first sample stamped at or after time_usec (the sender's clock), or None after timeout_s."""
+        with self._new:
+            ok = self._new.wait_for(
+                lambda: self._latest is not None and self._latest.time_usec >= time_usec, timeout=timeout_s
+            )
+            return self._latest if ok else None
+
     def age_s(self) -> float | None:
         o = self._latest
         return None if o is None else time.monotonic() - o.received_monotonic

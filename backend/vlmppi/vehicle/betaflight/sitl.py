@@ -2,15 +2,25 @@
 
 Three processes: the SITL (the flight controller, its own folder for eeprom.bin), the physics bridge
 (sim/betaflight_bridge.py: rigid body and rotors at 1 kHz, FDM out, motors in, ODOMETRY to us) and this
-one (the companion: MSP over TCP 5761, the outer loop, the planner). The firmware's failure modes on a
-busy machine are handled here:
+one (the companion: MSP over TCP 5761, the outer loop, the planner).
+
+Time: the bridge owns it. The firmware's clock is the FDM packets' timestamp (the lockstep patch in
+firmware.py) and the firmware answers each packet with its motors, so physics and firmware advance
+together in simulated time. After the FC setup this process steps them too, one outer-loop step
+(1/rc_rate_hz) at a time: ``fly`` steps them from the mission loop's ``advance`` (a slow planner step
+only slows the whole simulation: nothing flies on while it plans), ``serve`` from a thread paced to real
+time (``betaflight.sitl_realtime``; on a slow machine the simulation runs slower than real time, the
+firmware still sees consistent time). A real drone has no such luxury: its outer loop runs in wall time
+(vehicle.py) and holds the last velocity between plans.
+
+The firmware's failure modes are handled here:
 - an FDM packet before TCP 5761 accepts can crash the firmware (its sensors are not initialised yet): the
   bridge sends none until we have connected to 5761, the firmware's main loop has answered an MSP request
   (TCP 5761 opens midway through init(); MSP is answered only once init() is done) and we told it ``go``;
 - about one boot in eight stalls (the PID loop never runs: cycle time 0): a boot is healthy once
   MSP_STATUS_EX reports a cycle time > 0 and motor packets flow back; otherwise the SITL is killed and
   started again (``sitl_boot_attempts``), each restart logged;
-- the clock-ratio jumps: pinned to 1 by the bridge's FDM timestamps (see its docstring).
+- the clock-ratio jumps of the stock SITL: gone, its clock is the FDM timestamps (firmware.py).
 The firmware's UDP/TCP ports are fixed, so one SITL runs per machine: a lock file says who has it.
 """
 
@@ -22,6 +32,7 @@ import logging
 import os
 import shutil
 import signal
+import struct
 import socket
 import subprocess
 import sys
@@ -164,10 +175,12 @@ class SitlRig:
             env=quiet_env(),
             preexec_fn=_realtime_priority(),
         )
-        ready = self.bridge.stdout.readline().strip()
-        if ready != "ready":
+        ready = self.bridge.stdout.readline().split()
+        if len(ready) != 2 or ready[0] != "ready":
             err = (self.dir / "bridge.log").read_text()[-500:]
             raise SitlError(f"the physics bridge did not start: {err or 'no output'}")
+        self.control_addr = ("127.0.0.1", int(ready[1]))
+        self.control_sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self._status_thread = threading.Thread(target=self._read_status, daemon=True)
         self._status_thread.start()
         self.boot()
@@ -186,6 +199,20 @@ class SitlRig:
     def bridge_status(self) -> dict:
         with self._status_lock:
             return dict(self.last_status)
+
+    def step_to(self, target_us: int) -> None:
+        """Ask the bridge (in lockstep) to run physics and firmware up to target_us of simulated time."""
+        self.control_sock.sendto(struct.pack("<q", int(target_us)), self.control_addr)
+
+    def lockstep(self) -> None:
+        self._tell_bridge("lockstep")
+
+    def why_dead(self) -> str | None:
+        if self.bridge is None or self.bridge.poll() is not None:
+            return "the physics bridge exited: " + (self.dir / "bridge.log").read_text()[-300:]
+        if self.sitl is None or self.sitl.poll() is not None:
+            return "the SITL exited"
+        return None
 
     def _tell_bridge(self, line: str) -> None:
         self.bridge.stdin.write(line + "\n")
@@ -310,22 +337,38 @@ class SitlRig:
         if self.odometry is not None:
             self.odometry.close()
             self.odometry = None
-        if getattr(self, "status_sock", None) is not None:
-            self.status_sock.close()
+        for sock in ("status_sock", "control_sock"):
+            if getattr(self, sock, None) is not None:
+                getattr(self, sock).close()
         if self.lock is not None:
             self.lock.release()
             self.lock = None
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
+STEP_TIMEOUT_S = 10.0  # wall time for one outer-loop step of physics + firmware before the rig counts as dead
+
+
 class BetaflightSitlVehicle(BetaflightVehicle):
-    """BetaflightVehicle on the SITL rig, plus what only a simulator knows: contacts, and the FPV image
-    rendered from the odometry pose."""
+    """BetaflightVehicle on the SITL rig, in simulated time, plus what only a simulator knows: contacts,
+    and the FPV image rendered from the odometry pose."""
 
     def __init__(self, scene, settings, yaw: float = 0.0, start: np.ndarray | None = None, on_launch=None):
         self.rig = SitlRig(scene, settings, yaw, start, on_launch=on_launch)
         self.settings = settings
+        self.realtime = bool(settings.betaflight.sitl_realtime)
+        self.drives_time = not self.realtime  # fly: the caller's advance() steps the simulation
+        self._step_lock = threading.Lock()
+        self._target_us: int | None = None
+        self._contacts_at_start: int | None = None
+        self.contact_geom: str | None = None
+        self._renderer = None
+        self._render_data = None
+        self._dead: str | None = None
+        self._pacer_behind_s = 0.0
         try:
+            if self.rig.odometry.wait(5.0) is None:
+                raise SitlError("no odometry from the physics bridge")
             super().__init__(
                 self.rig.client,
                 self.rig.odometry,
@@ -335,21 +378,103 @@ class BetaflightSitlVehicle(BetaflightVehicle):
                 # the MuJoCo frame's props turn the other way from Betaflight's default (props in)
                 yaw_motors_reversed=True,
             )
-            if self.odometry.wait(5.0) is None:
-                raise SitlError("no odometry from the physics bridge")
         except BaseException:
             self.rig.close()
             raise
-        self._contacts_at_start: int | None = None
-        self.contact_geom: str | None = None
-        self._renderer = None
-        self._render_data = None
 
-    def start_mission(self) -> None:
-        """From now on any new contact is a collision (the floor under the start was touched before)."""
+    # --- simulated time -------------------------------------------------------------------------------
+
+    def clock(self) -> float:
+        """Simulated time: the newest odometry's stamp (the bridge sends one at the end of every step)."""
+        o = self.rig.odometry.latest() if self.rig.odometry is not None else None
+        return 0.0 if o is None else o.time_usec * 1e-6
+
+    def odometry_age_s(self, o=None) -> float | None:
+        o = o or self.odometry.latest()
+        return None if o is None else max(0.0, self.clock() - o.time_usec * 1e-6)
+
+    def _start_stepping(self) -> None:
+        """From here on the bridge runs only when asked: one outer-loop step at a time."""
+        self.rig.lockstep()
+        if self.realtime:
+            self._thread = threading.Thread(target=self._pacer, name="betaflight-sitl-pacer", daemon=True)
+            self._thread.start()
+
+    def _step(self) -> None:
+        """One outer-loop step: sticks from the odometry at time t, then physics and firmware to t + dt."""
+        with self._step_lock:
+            if self._dead is not None:
+                raise VehicleError(f"betaflight-sitl: {self._dead}")
+            now_us = round(self.clock() * 1e6)
+            if self._target_us is None or self._target_us < now_us:
+                self._target_us = now_us
+            self._safe_step(0)
+            self._target_us += round(self.dt * 1e6)
+            self.rig.step_to(self._target_us)
+            if self.rig.odometry.wait_newer(self._target_us - 500, STEP_TIMEOUT_S) is None:
+                self._dead = self.rig.why_dead() or (
+                    f"the physics bridge did not reach t = {self._target_us * 1e-6:.3f} s in {STEP_TIMEOUT_S:.0f} s"
+                )
+                raise VehicleError(f"betaflight-sitl: {self._dead}")
+
+    def _run_until(self, t: float) -> None:
+        while self.clock() < t - 1e-6:
+            self._step()
+
+    def _pacer(self) -> None:
+        """serve: steps paced to real time (slower when the machine cannot keep up; never a sprint)."""
+        next_t = time.monotonic()
+        while not self._stop.is_set():
+            try:
+                self._step()
+            except VehicleError as e:
+                log.error("%s", e)
+                return
+            next_t += self.dt
+            pause = next_t - time.monotonic()
+            if pause > 0:
+                time.sleep(pause)
+            elif pause < -0.2:
+                self._pacer_behind_s += -pause
+                next_t = time.monotonic()
+
+    def pause(self, dt: float) -> None:
+        if self.realtime:
+            self._wait_for_time(self.clock() + dt)
+        else:
+            self._run_until(self.clock() + dt)
+
+    def advance(self, dt: float) -> None:
+        """fly: run physics and firmware dt further (from the last call's target, so slices add up exactly);
+        serve: wait until the pacer has got there."""
+        target = getattr(self, "_advance_target", None)
+        now = self.now()
+        target = now + dt if target is None or target < now - 0.5 else target + dt
+        self._advance_target = target
+        if self.realtime:
+            self._wait_for_time(self.epoch + target)
+        else:
+            self._run_until(self.epoch + target)
+
+    def _wait_for_time(self, t: float) -> None:
+        deadline = time.monotonic() + STEP_TIMEOUT_S + 10 * (t - self.clock())
+        while self.clock() < t - 1e-6:
+            if self._dead is not None or not self._thread.is_alive():
+                raise VehicleError(f"betaflight-sitl: {self._dead or 'the simulation stopped'}")
+            if time.monotonic() > deadline:
+                raise VehicleError(f"betaflight-sitl: simulated time stands at {self.clock():.2f} s")
+            time.sleep(0.002)
+
+    def restart_clock(self) -> None:
+        """t = 0 now, and from now on any new contact is a collision (the floor under the start was
+        touched before the takeoff)."""
+        super().restart_clock()
         self._contacts_at_start = self.rig.bridge_status().get("n_contacts", 0)
-        self.reset_clock()
-        self._advance_target = None
+        self.contact_geom = None
+
+    start_mission = restart_clock
+
+    # --- what only a simulator knows ------------------------------------------------------------------
 
     def collided(self) -> bool:
         if self._contacts_at_start is None:
@@ -365,13 +490,24 @@ class BetaflightSitlVehicle(BetaflightVehicle):
     def status(self) -> VehicleStatus:
         s = super().status()
         b = self.rig.bridge_status()
-        if b.get("slips"):
-            s.flags = [*s.flags, f"PHYSICS_SLIPS:{b['slips']}"]
+        if self._dead is not None:
+            s.link_ok = False
+            s.flags = [*s.flags, "SIMULATION_STOPPED"]
+        if b.get("missed_replies"):
+            s.flags = [*s.flags, f"FDM_UNANSWERED:{b['missed_replies']}"]
         return s
 
-    def real_time_factor(self) -> float | None:
+    def sim_figures(self) -> dict:
+        """The record's and the summary's SITL figures: simulated time over wall time (the whole flight,
+        planner included; and physics + firmware alone), boots, FDM packets the firmware did not answer."""
         b = self.rig.bridge_status()
-        return round(b["t"] / b["wall_s"], 4) if b.get("wall_s") else None
+        out = {"sitl_boots": self.rig.boot_attempts, "sitl_clock": "realtime" if self.realtime else "lockstep"}
+        if b.get("wall_s"):
+            out["real_time_factor"] = round(b["t"] / b["wall_s"], 3)
+        if b.get("busy_s"):
+            out["rig_real_time_factor"] = round(b["t"] / b["busy_s"], 3)
+        out["fdm_unanswered"] = b.get("missed_replies", 0)
+        return out
 
     def render_fpv(self) -> np.ndarray:
         """The FPV camera at the odometry pose (a kinematic copy of the bridge's model)."""
