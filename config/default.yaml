@@ -30,6 +30,10 @@ world:
   voxel_m: 0.1
   # grid margin around the scene's geoms
   padding_m: 0.5
+  # a scan to build the ESDF from instead of the scene's geoms: a point cloud (PLY, PCD) or a mesh (OBJ, STL, PLY); `--map FILE`
+  map_file: null
+  # a mesh's surfaces are sampled this densely before they are voxelised
+  scan_sample_m: 0.03
 planning:
   # torch device; 'auto' takes cuda when present
   device: cpu
@@ -78,40 +82,66 @@ planning:
     # min gap for a candidate to count feasible
     feasible_clearance_m: 0.0
 modes:
+  # mode plug-ins (Python files) to load; `--mode-plugin FILE` adds one
+  plugins: []
   shortest:
+    # soft speed limit of J_nav
+    v_max_mps: 1.2
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
+    bias: [0.0, 0.0, 0.0, 0.0]
+    # J_coll also penalises gaps below eps_nom
+    nominal_margin: true
+    # weight of ||e_lat||^2, the distance from the start-goal line
     w_lat: 2.0
+    # reward of forward speed v . n_long
     alpha_fwd: 3.0
-    v_max_mps: 1.2
-    # mu_bias [ax_long, ax_lat, az, yaw_rate] in the mission frame
-    bias: [0.0, 0.0, 0.0, 0.0]
-    # J_coll also penalises gaps below eps_nom
-    nominal_margin: true
   safe_center:
-    w_cen: 0.5
-    w_clr: 8.0
-    d_max_m: 1.0
+    # soft speed limit of J_nav
     v_max_mps: 1.0
-    # mu_bias [ax_long, ax_lat, az, yaw_rate] in the mission frame
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
     bias: [0.0, 0.0, 0.0, 0.0]
     # J_coll also penalises gaps below eps_nom
     nominal_margin: true
+    # weight of ||e_lat||^2
+    w_cen: 0.5
+    # reward of the ESDF clearance min(d, d_max)
+    w_clr: 8.0
+    # clearance beyond which more earns nothing
+    d_max_m: 1.0
   left_hug:
-    w_trk: 6.0
-    w_barr: 40.0
-    delta_ref_m: 0.9
+    # soft speed limit of J_nav
     v_max_mps: 1.2
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
     bias: [0.0, 1.5, 0.0, 0.0]
     # J_coll also penalises gaps below eps_nom
     nominal_margin: true
-  right_hug:
+    # weight of (e_lat - s delta_ref)^2
     w_trk: 6.0
+    # one-sided barrier against the other side of the axis
     w_barr: 40.0
+    # lateral offset to keep from the mission axis
     delta_ref_m: 0.9
+  right_hug:
+    # soft speed limit of J_nav
     v_max_mps: 1.2
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
     bias: [0.0, -1.5, 0.0, 0.0]
     # J_coll also penalises gaps below eps_nom
     nominal_margin: true
+    # weight of (e_lat - s delta_ref)^2
+    w_trk: 6.0
+    # one-sided barrier against the other side of the axis
+    w_barr: 40.0
+    # lateral offset to keep from the mission axis
+    delta_ref_m: 0.9
   high_fly:
+    # soft speed limit of J_nav
+    v_max_mps: 1.2
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
+    bias: [0.0, 0.0, 1.0, 0.0]
+    # J_coll also penalises gaps below eps_nom
+    nominal_margin: true
+    # weight of (z - z_ref(t))^2
     w_z: 8.0
     # cruise altitude
     z_ref_m: 2.35
@@ -125,17 +155,19 @@ modes:
     alpha_decay: 0.95
     # eta(t) = eta_max * t / H
     eta_max: 1.5
-    v_max_mps: 1.2
-    bias: [0.0, 0.0, 1.0, 0.0]
-    # J_coll also penalises gaps below eps_nom
-    nominal_margin: true
   aggressive:
-    beta: 6.0
-    w_soft: 300.0
-    eps_loose_m: 0.06
+    # soft speed limit of J_nav
     v_max_mps: 2.0
+    # mu_bias of eq. 11 [a_long, a_lat, a_z, yaw_rate] in the mission frame
     bias: [1.0, 0.0, 0.0, 0.0]
+    # J_coll also penalises gaps below eps_nom
     nominal_margin: false
+    # reward of the speed towards the goal
+    beta: 6.0
+    # weight of the loose margin (eps_loose - gap)_+^2
+    w_soft: 300.0
+    # the loose safety margin of the hull
+    eps_loose_m: 0.06
 control:
   kp_pos: 1.5
   ki_pos: 0.1
@@ -170,6 +202,8 @@ camera:
   shadows: false
   # overlay polyline width
   line_width_px: 4
+  # a streamed frame older than this is stale: the selector is not asked on it
+  max_age_s: 1.0
 grounding:
   selector: offline
   # a selector answer later than this is a failure
@@ -211,55 +245,34 @@ record:
   flush_s: 1.0
   # query overlays encoded for the record
   jpeg_quality: 80
-betaflight:
-  # MSP link: tcp:HOST:PORT or a serial device (/dev/ttyACM0)
-  connect: tcp:127.0.0.1:5761
-  # where MAVLink ODOMETRY arrives (a VIO / LiDAR-odometry bridge)
-  odometry: udp:0.0.0.0:14540
-  # MSP_SET_RAW_RC stream and outer-loop rate
-  rc_rate_hz: 50.0
-  # velocity error -> acceleration [1/s]
-  k_vel: 3.0
-  # vertical velocity error -> acceleration [1/s]
-  k_vel_z: 4.0
-  # hover-throttle estimate: integral of the vertical velocity error
-  k_hover_i: 0.05
-  # first guess of the hover throttle (0..1)
-  hover_throttle: 0.55
-  # largest roll/pitch the outer loop asks for
-  tilt_max_deg: 25.0
-  a_max_z_mps2: 3.0
-  # rates set on the FC (ACTUAL, linear)
-  roll_pitch_rate_dps: 300
-  yaw_rate_dps: 200
-  # ANGLE mode: full stick = this tilt
-  angle_limit_deg: 45
-  # ANGLE mode's attitude gain (PID_LEVEL P) set on the FC
-  level_p: 70
-  # RC loss: sticks held this long (stage 1)
-  failsafe_delay_s: 0.5
-  # then this (stage 2)
-  failsafe_procedure: AUTO-LAND
-  # AUTO-LAND disarms after this at most
-  failsafe_landing_time_s: 20
-  # no MSP answer for this long: link lost
-  link_timeout_s: 0.5
-  # no odometry for this long: the outer loop levels out
-  odometry_timeout_s: 0.3
-  takeoff_speed_mps: 0.5
-  land_speed_mps: 0.4
-  # write the setup to the FC's EEPROM (default: RAM only)
-  persist_setup: false
-  # the SITL executable; default: the one `make setup` built
-  sitl_binary: null
-  # a boot whose PID loop has not run by then is restarted
-  sitl_boot_timeout_s: 6.0
-  sitl_boot_attempts: 4
-  # physics and FDM packets to the SITL
-  sitl_fdm_rate_hz: 1000.0
-  # rotor spin-up time constant in the SITL's physics
-  sitl_motor_tau_s: 0.02
-  # ODOMETRY from the SITL's physics
-  sitl_odometry_hz: 100.0
-  # latitude, longitude, altitude of the SITL's virtual GPS origin
-  sitl_home: [47.397742, 8.545594, 488.0]
+safety:
+  # odometry older than this: hold
+  odometry_max_age_s: 0.3
+  # nothing heard from the vehicle this long: the link is lost
+  link_timeout_s: 1.0
+  # after the link is lost: hold this long, then land and end the flight
+  link_lost_land_s: 5.0
+  # a safety hold ends once its cause has been gone this long
+  resume_after_s: 1.0
+  # highest altitude (world z) the drone may fly; None: the map's top less the margin
+  ceiling_m: null
+  # the fence keeps this far inside the map's bounds
+  geofence_margin_m: 0.3
+  # a velocity that would cross the fence within this time is refused (its outward part)
+  geofence_lookahead_s: 0.5
+mavlink:
+  # velocity setpoints streamed this often
+  setpoint_hz: 30.0
+  # a loop command older than this is replaced by zero velocity (the loop stalled)
+  command_max_age_s: 0.5
+  # wait this long for a heartbeat and odometry
+  connect_timeout_s: 20.0
+  # per attempt; a command is sent up to three times
+  ack_timeout_s: 1.0
+  # our MAVLink system id (the companion shares the drone's)
+  source_system: 1
+  # MAV_COMP_ID_ONBOARD_COMPUTER
+  source_component: 191
+  # climb rate of `--takeoff`
+  takeoff_speed_mps: 0.6
+  takeoff_timeout_s: 30.0

@@ -32,8 +32,8 @@ import logging
 import os
 import shutil
 import signal
-import struct
 import socket
+import struct
 import subprocess
 import sys
 import tempfile
@@ -45,11 +45,11 @@ import mujoco
 import numpy as np
 
 from .. import frames
-from ..base import VehicleStatus
+from ..base import VehicleError, VehicleStatus
 from . import fc, msp
-from .firmware import find_binary
+from .firmware import FirmwareUnavailable, find_binary
 from .odometry import MavlinkOdometry
-from .vehicle import BetaflightVehicle, VehicleError
+from .vehicle import BetaflightVehicle
 
 log = logging.getLogger(__name__)
 
@@ -57,8 +57,8 @@ MSP_PORT = 5761  # UART1 (MSP) of the SITL: BASE_PORT 5760 + 1
 LOCK_PATH = Path(tempfile.gettempdir()) / "vlmppi-betaflight-sitl.lock"
 
 
-class SitlError(RuntimeError):
-    pass
+class SitlError(VehicleError):
+    """The SITL rig cannot start or died (the message says which part and why)."""
 
 
 def _realtime_priority():
@@ -360,6 +360,7 @@ class BetaflightSitlVehicle(BetaflightVehicle):
         self.drives_time = not self.realtime  # fly: the caller's advance() steps the simulation
         self._step_lock = threading.Lock()
         self._target_us: int | None = None
+        self._steps = 0
         self._contacts_at_start: int | None = None
         self.contact_geom: str | None = None
         self._renderer = None
@@ -408,7 +409,8 @@ class BetaflightSitlVehicle(BetaflightVehicle):
             now_us = round(self.clock() * 1e6)
             if self._target_us is None or self._target_us < now_us:
                 self._target_us = now_us
-            self._safe_step(0)
+            self._safe_step(self._steps)
+            self._steps += 1
             self._target_us += round(self.dt * 1e6)
             self.rig.step_to(self._target_us)
             if self.rig.odometry.wait_newer(self._target_us - 500, STEP_TIMEOUT_S) is None:
@@ -539,5 +541,7 @@ def sitl_vehicle_or_error(scene, settings, yaw: float) -> BetaflightSitlVehicle:
     """The factory `--vehicle betaflight-sitl` uses."""
     try:
         return BetaflightSitlVehicle(scene, settings, yaw=yaw)
-    except (SitlError, VehicleError, msp.MspError) as e:
+    except SitlError as e:
         raise SitlError(f"betaflight-sitl: {e}") from None
+    except (FirmwareUnavailable, VehicleError, msp.MspError) as e:
+        raise VehicleError(f"betaflight-sitl: {e}") from None

@@ -36,7 +36,7 @@ COMMAND_STALE_S = 0.5
 SPOOL_UP_PER_S = 0.12  # throttle ramp while waiting for lift-off
 STATUS_PERIOD_S = 0.1  # MSP_STATUS_EX (armed, modes, flags)
 BATTERY_PERIOD_S = 1.0  # MSP_BATTERY_STATE
-TAKEOFF_TOLERANCE_M = 0.15
+TAKEOFF_TOLERANCE_M = 0.05
 LANDED_STILL_S = 0.6  # no descent for this long while landing: on the ground, disarm
 CELL_EMPTY_V, CELL_FULL_V = 3.3, 4.2  # LiPo per cell, for battery_pct
 
@@ -230,7 +230,9 @@ class BetaflightVehicle:
             sticks = self.outer.sticks(v_cmd, r_cmd, o.v, o.yaw, self.dt, learn=airborne)
         self._sticks = sticks
         if o is not None:
-            self.trace.append((now - self.epoch, float(o.p[2]), float(o.v[2]), self.outer.hover, sticks.throttle_us, mode))
+            self.trace.append(
+                (now - self.epoch, float(o.p[2]), float(o.v[2]), self.outer.hover, sticks.throttle_us, mode)
+            )
         arm = self._arm_switch and self._mode != "kill"
         aux = [self.applied.arm_us if arm else self.applied.disarm_us, self.applied.angle_us, 1500, 1500]
         self.client.send(msp.MSP_SET_RAW_RC, fc.rc_frame(sticks.as_list() + aux, self.rc_map))
@@ -314,7 +316,9 @@ class BetaflightVehicle:
         self.battery_v = round(b.voltage_v, 2)
         if b.cell_count > 0:
             cell = b.voltage_v / b.cell_count
-            self.battery_pct = round(100.0 * float(np.clip((cell - CELL_EMPTY_V) / (CELL_FULL_V - CELL_EMPTY_V), 0, 1)), 1)
+            self.battery_pct = round(
+                100.0 * float(np.clip((cell - CELL_EMPTY_V) / (CELL_FULL_V - CELL_EMPTY_V), 0, 1)), 1
+            )
 
     # --- what the operator / safety layer can do ----------------------------------------------------
 
@@ -402,7 +406,7 @@ class BetaflightVehicle:
 
     def takeoff_reached(self, z_m: float, o: Odometry | None = None, tolerance_m: float = TAKEOFF_TOLERANCE_M) -> bool:
         o = o or self._odo()
-        return self._lifted and abs(o.p[2] - z_m) < tolerance_m and abs(o.v[2]) < 0.2
+        return self._lifted and abs(o.p[2] - z_m) < tolerance_m and abs(o.v[2]) < 0.1
 
     def hold(self) -> None:
         """Hold the current position and heading (the vehicle's own loop; the mission loop may resume)."""
@@ -507,3 +511,31 @@ class BetaflightVehicle:
         self.client.close()
         if isinstance(self.odometry, MavlinkOdometry):
             self.odometry.close()
+
+
+def connect_betaflight(url: str, cfg, odometry_timeout_s: float = 10.0) -> BetaflightVehicle:
+    """`--vehicle betaflight --connect URL`: the FC over MSP, its state from MAVLink ODOMETRY on cfg.odometry."""
+    try:
+        client = msp.MspClient.connect(url)
+    except (OSError, ValueError) as e:
+        raise VehicleError(f"cannot open the MSP link {url}: {e}") from None
+    try:
+        odometry = MavlinkOdometry(cfg.odometry)
+    except (OSError, ValueError) as e:
+        client.close()
+        raise VehicleError(f"cannot listen for odometry on {cfg.odometry}: {e}") from None
+    try:
+        if odometry.wait(odometry_timeout_s) is None:
+            raise VehicleError(
+                f"no MAVLink ODOMETRY on {odometry.url} within {odometry_timeout_s:.0f} s: Betaflight has no position; "
+                "a VIO or LiDAR-odometry bridge must send it there (README: Flying a real Betaflight drone)"
+            )
+        return BetaflightVehicle(client, odometry, cfg)
+    except msp.MspError as e:
+        client.close()
+        odometry.close()
+        raise VehicleError(f"the flight controller on {url} does not answer MSP: {e}") from None
+    except BaseException:
+        client.close()
+        odometry.close()
+        raise
