@@ -81,6 +81,43 @@ planning:
     w_margin: 400.0
     # min gap for a candidate to count feasible
     feasible_clearance_m: 0.0
+  routes:
+    # J_nav reads the mode's cost-to-go and the guides its route
+    enabled: true
+    # all modes: ((near_m - gap)_+ / near_m)^2, keep off surfaces
+    w_near: 1.0
+    # gap below which w_near starts to count
+    near_m: 0.3
+    # all but high_fly: (z - z_line)^2 per m^2, go round before over
+    w_alt: 0.5
+    # safe_center: 1 - min(gap, d_max) / d_max
+    w_clear: 1.5
+    # hugs: min((e_lat - s delta_ref)^2, 1) per m^2
+    w_offset: 1.0
+    # hugs: (-s e_lat)_+ per m on the wrong side of the axis
+    w_side: 4.0
+    # high_fly: (z_ref - z)_+^2 per m^2 below the cruise altitude
+    w_high: 2.0
+    # tie rule, all but the hugs: min(e_lat_+, 1 m) per m; near-equal routes keep right
+    tie_weight: 0.03
+    # cost-to-go field: (dist to the route - tube_m)_+^2 per m^2
+    w_tube: 4.0
+    # radius around the route where the cost-to-go adds nothing
+    tube_m: 0.3
+    # a hug's route this far on the wrong side counts
+    fallback_side_m: 0.25
+    # ... over this much route length: fallback
+    fallback_length_m: 0.6
+    # high_fly: route peaks this far below z_ref_m
+    fallback_altitude_m: 0.3
+  # progress watch: a mode without progress this long is stalled
+  stall_s: 4.0
+  # progress = decrease of the mode's cost-to-go; less than this in stall_s is none
+  stall_progress_m: 0.25
+  # a stalled flown mode descends its cost-to-go this fast
+  recover_speed_mps: 0.5
+  # ... for this long, then MPPI takes over again
+  recover_s: 3.0
 modes:
   # mode plug-ins (Python files) to load; `--mode-plugin FILE` adds one
   plugins: []
@@ -182,6 +219,8 @@ mission:
   goal_radius_m: 0.3
   goal_speed_mps: 0.3
   timeout_s: 60.0
+  # safe land: descent speed onto the floor
+  land_speed_mps: 0.35
 camera:
   width: 640
   height: 480
@@ -276,3 +315,57 @@ mavlink:
   # climb rate of `--takeoff`
   takeoff_speed_mps: 0.6
   takeoff_timeout_s: 30.0
+betaflight:
+  # MSP link: tcp:HOST:PORT or a serial device (/dev/ttyACM0)
+  connect: tcp:127.0.0.1:5761
+  # where MAVLink ODOMETRY arrives (a VIO / LiDAR-odometry bridge)
+  odometry: udp:0.0.0.0:14540
+  # MSP_SET_RAW_RC stream and outer-loop rate
+  rc_rate_hz: 50.0
+  # velocity error -> acceleration [1/s]
+  k_vel: 3.0
+  # vertical velocity error -> acceleration [1/s]
+  k_vel_z: 4.0
+  # hover-throttle estimate: integral of the vertical velocity error
+  k_hover_i: 0.25
+  # first guess of the hover throttle (0..1)
+  hover_throttle: 0.55
+  # largest roll/pitch the outer loop asks for
+  tilt_max_deg: 25.0
+  a_max_z_mps2: 3.0
+  # rates set on the FC (ACTUAL, linear)
+  roll_pitch_rate_dps: 300
+  yaw_rate_dps: 200
+  # ANGLE mode: full stick = this tilt
+  angle_limit_deg: 45
+  # ANGLE mode's attitude gain (PID_LEVEL P) set on the FC
+  level_p: 70
+  # RC loss: sticks held this long (stage 1)
+  failsafe_delay_s: 0.5
+  # then this (stage 2)
+  failsafe_procedure: AUTO-LAND
+  # AUTO-LAND disarms after this at most
+  failsafe_landing_time_s: 20
+  # no MSP answer for this long: link lost
+  link_timeout_s: 0.5
+  # no odometry for this long: the outer loop levels out
+  odometry_timeout_s: 0.3
+  takeoff_speed_mps: 0.5
+  land_speed_mps: 0.4
+  # write the setup to the FC's EEPROM (default: RAM only)
+  persist_setup: false
+  # the SITL executable; default: the one `make setup` built
+  sitl_binary: null
+  # a boot whose PID loop has not run by then is restarted
+  sitl_boot_timeout_s: 6.0
+  sitl_boot_attempts: 4
+  # physics and FDM packets to the SITL
+  sitl_fdm_rate_hz: 1000.0
+  # rotor spin-up time constant in the SITL's physics
+  sitl_motor_tau_s: 0.02
+  # ODOMETRY from the SITL's physics
+  sitl_odometry_hz: 100.0
+  # the SITL's simulated time paced to real time (serve sets it); off: stepped by the flight loop, as fast as physics, firmware and planner allow (fly)
+  sitl_realtime: false
+  # latitude, longitude, altitude of the SITL's virtual GPS origin
+  sitl_home: [47.397742, 8.545594, 488.0]

@@ -1,11 +1,12 @@
 """The real Betaflight 4.6 firmware (SITL build) flying MuJoCo's quadrotor: real processes, real UDP/TCP.
 
-Nothing here depends on wall-clock speed: every wait is for a state (armed, a height, a flag), with
-generous deadlines; the SITL runs in real time whatever the machine's load (that is what it is built
-to survive). The firmware is built by `make setup`; without it these tests skip, except in CI
-(VLMPPI_REQUIRE_SITL=1), where they fail.
+Nothing here depends on wall-clock speed: physics and firmware run in lockstep in simulated time, and every
+wait is for a state (armed, a height, a flag) with a deadline in simulated time. The firmware is built by
+`make setup` (with the lockstep patch); without it these tests skip, except in CI (VLMPPI_REQUIRE_SITL=1),
+where they fail.
 """
 
+import json
 import os
 import signal
 import time
@@ -58,59 +59,101 @@ def room(tmp_path, settings):
 
 
 def test_arm_and_a_short_flight_through_the_firmware(settings, room):
-    """Arm once the flags clear, take off, fly 1 m forward and 0.5 m left by body-velocity commands (the
-    PID's interface), hold, land, disarm: the firmware flies every metre of it."""
+    """Arm once the flags clear, take off, fly 1.5 m forward and 0.6 m left by body-velocity commands (the
+    PID's interface), hold, land, disarm: the firmware flies every metre of it. On the left leg the companion
+    stalls 0.15 s of wall time before every step (a planner on a loaded machine): in lockstep that only slows
+    the simulation, so the height holds as on the forward leg and simulated time is exactly what was asked."""
     from vlmppi.vehicle.betaflight.sitl import BetaflightSitlVehicle
 
     v = BetaflightSitlVehicle(room, settings)
     try:
         st = v.status()
-        assert st.firmware == "Betaflight 4.6.0 (SITL)" and not st.armed and st.link_ok
+        assert st.firmware == "Betaflight 4.6.0 (SITL)" and not st.armed and st.link_ok and "on_ground" in st.flags
         v.arm()
         assert v.status().armed and "ANGLE" in v.status().autopilot_mode
-        v.takeoff(1.0)
-        v.start_mission()
-        z = []
-        for _ in range(60):  # ~3 s of 0.5 m/s forward
+        v.takeoff(1.0)  # in lockstep it returns once the drone holds at 1 m
+        z0 = v.state().p[2]
+        assert abs(z0 - 1.0) < 0.06 and "on_ground" not in v.status().flags
+        v.restart_clock()
+        z_fwd, z_left = [], []
+        for _ in range(60):  # 3 s of 0.5 m/s forward
             v.command(np.array([0.5, 0.0, 0.0]), 0.0)
             v.advance(0.05)
-            z.append(v.state().p[2])
-        for _ in range(40):  # ~2 s of 0.3 m/s to the left
+            z_fwd.append(v.state().p[2])
+        wall0 = time.monotonic()
+        for _ in range(40):  # 2 s of 0.3 m/s to the left, the companion slow
+            time.sleep(0.15)
             v.command(np.array([0.0, 0.3, 0.0]), 0.0)
             v.advance(0.05)
-            z.append(v.state().p[2])
+            z_left.append(v.state().p[2])
+        assert time.monotonic() - wall0 > 40 * 0.15
+        assert v.now() == pytest.approx(5.0, abs=0.021)  # one outer-loop step at most past what was asked
         v.hold()
-        time.sleep(1.0)
+        v.pause(1.0)
         p = v.state().p
-        assert p[0] > 0.8 and p[1] > 0.25, p  # it went forward, then left (our frame: y is left)
-        assert min(z) > 0.4  # it stayed in the air (velocity commands only: no altitude feedback here)
+        assert p[0] > 1.2 and p[1] > 0.4, p  # it went forward, then left (our frame: y is left)
+        # velocity commands only (no altitude feedback): the hover estimate alone keeps the height
+        assert max(abs(z - z0) for z in z_fwd) < 0.12, (min(z_fwd), max(z_fwd))
+        assert max(abs(z - z0) for z in z_left) < 0.12, (min(z_left), max(z_left))
         assert not v.collided()
+        figures = v.sim_figures()
+        assert figures["sitl_clock"] == "lockstep" and figures["fdm_unanswered"] <= 1  # the very first packet
         v.land()
         assert not v.status().armed and v.state().p[2] < 0.1
     finally:
         v.close()
+    assert v.rig.sitl is None and v.rig.bridge is None
 
 
-@pytest.mark.slow
-def test_short_mission_flown_by_the_firmware(settings, room):
-    """Arm, take off to the start, fly the mission with the planner and the PID, the SITL flying; land."""
-    from vlmppi.runtime.flight import fly_mode
+def test_short_mission_flown_by_the_firmware(settings, room, capsys):
+    """`vlmppi fly --vehicle betaflight-sitl`: arm, take off, the planner and the PID fly the mission in the
+    test room (past a crate on the right), the SITL flying; land. The JSON and the record name the vehicle
+    and the firmware."""
+    from vlmppi.cli import main
     from vlmppi.runtime.records import read_record
 
-    flight = fly_mode(settings, room, 0, vehicle_kind="betaflight-sitl")
-    s = flight.summary
-    assert s["outcome"] == "goal", s
-    assert not s["collided"]
-    assert s["vehicle"] == "betaflight-sitl"
-    assert s["firmware"].startswith("Betaflight 4.6.0") and "SITL" in s["firmware"]
-    assert s["sitl_boots"] >= 1
-    meta = read_record(flight.record, topics={"/telemetry"}).metadata["vlmppi.flight"]
+    settings_env = {
+        "VLMPPI_WORLD__CACHE_DIR": str(settings.world.cache_dir),
+        "VLMPPI_RECORD__DIR": str(settings.record.dir),
+    }
+    old = {k: os.environ.get(k) for k in settings_env}
+    os.environ.update(settings_env)
+    try:
+        rc = main(
+            [
+                "fly",
+                "--vehicle",
+                "betaflight-sitl",
+                "--scene",
+                str(room.path),
+                "--start",
+                "0,0,1.0",
+                "--goal",
+                "2.5,0,1.0",
+                "--mode",
+                "shortest",
+                "--timeout",
+                "40",
+                "--json",
+            ]
+        )
+    finally:
+        for k, x in old.items():
+            os.environ.pop(k) if x is None else os.environ.__setitem__(k, x)
+    assert rc == 0
+    s = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert s["outcome"] == "goal" and not s["collided"], s
+    assert s["vehicle"] == "betaflight-sitl" and s["firmware"] == "Betaflight 4.6.0 (SITL)"
+    assert s["sitl_clock"] == "lockstep" and s["sitl_boots"] >= 1 and s["real_time_factor"] > 0
+    assert abs(s["mean_altitude_m"] - 1.0) < 0.15
+    meta = read_record(s["record"], topics={"/telemetry"}).metadata["vlmppi.flight"]
     assert meta["vehicle"] == "betaflight-sitl" and meta["firmware"].startswith("Betaflight 4.6")
 
 
 def test_boot_stall_is_detected_and_recovered(settings, room):
     """A boot that stalls (here: the first SITL process frozen with SIGSTOP, a real stall) is detected,
-    killed and the SITL started again; the second boot is healthy and arms."""
+    killed and the SITL started again until a boot is healthy (the second, or a later one when a boot stalls
+    by itself, as about one in eight does), which arms."""
     from vlmppi.vehicle.betaflight.sitl import BetaflightSitlVehicle
 
     settings.betaflight.sitl_boot_timeout_s = 3.0
@@ -121,8 +164,8 @@ def test_boot_stall_is_detected_and_recovered(settings, room):
 
     v = BetaflightSitlVehicle(room, settings, on_launch=freeze_first)
     try:
-        assert v.rig.boot_attempts == 2
-        assert "stalled" in v.rig.boot_log[0] and "healthy" in v.rig.boot_log[1]
+        assert v.rig.boot_attempts >= 2 and len(v.rig.boot_log) == v.rig.boot_attempts
+        assert "stalled" in v.rig.boot_log[0] and "healthy" in v.rig.boot_log[-1]
         st = v.status()
         assert st.kind == "betaflight-sitl" and st.link_ok and not st.armed
         v.arm()
@@ -132,44 +175,46 @@ def test_boot_stall_is_detected_and_recovered(settings, room):
     assert v.rig.sitl is None  # the firmware process is gone
 
 
-@pytest.mark.slow
 def test_msp_link_loss_triggers_the_fc_failsafe(settings, room):
     """The companion's MSP link (and so its RC stream) drops mid-air: the FC holds the sticks
-    failsafe_delay_s, then AUTO-LAND (level, altitude-controlled descent) and disarms on its own."""
+    failsafe_delay_s, then AUTO-LAND (level, a slow descent) and disarms on its own; the vehicle reports the
+    link lost. An observer on the FC's MSP port watches, while simulated time goes on."""
     from vlmppi.vehicle.betaflight.sitl import MSP_PORT, BetaflightSitlVehicle
 
-    settings.betaflight.failsafe_landing_time_s = 12
+    settings.betaflight.failsafe_landing_time_s = 10
     v = BetaflightSitlVehicle(room, settings)
     try:
         v.arm()
         v.takeoff(1.2)
-        time.sleep(1.0)
+        v.pause(0.5)
         z0 = v.state().p[2]
         v.client.close()  # the cable is pulled: no RC, no MSP
-        deadline = time.monotonic() + 3.0
-        while v.status().link_ok and time.monotonic() < deadline:
-            time.sleep(0.05)
+        v.pause(0.1)
         st = v.status()
         assert not st.link_ok and "MSP_LINK_LOST" in st.flags
-        # an observer on the FC's MSP port sees the failsafe and the landing
         probe = msp.MspClient.connect(f"tcp:127.0.0.1:{MSP_PORT}")
+        seen: list[fc.FcStatus] = []
+        probe.listen(msp.MSP_STATUS_EX, lambda f: seen.append(fc.decode_status_ex(f.payload)))
         try:
-            box_ids = fc.read_box_ids(probe)
-            seen_failsafe, min_tilt_ok, z_min = False, True, z0
-            deadline = time.monotonic() + 25.0
-            while time.monotonic() < deadline:
-                status = fc.decode_status_ex(probe.request(msp.MSP_STATUS_EX))
+            box_ids = v.box_ids  # the same FC: the ids it gave the companion
+            seen_failsafe, upright, z_min, disarmed_at = False, True, z0, None
+            t_lost = v.clock()
+            while v.clock() - t_lost < 20.0:
+                probe.send(msp.MSP_STATUS_EX)
+                v.pause(0.1)
                 o = v.odometry.latest()
                 z_min = min(z_min, o.p[2])
-                min_tilt_ok &= o.R[2, 2] > np.cos(np.radians(35))  # stays upright (ANGLE mode levels it)
-                seen_failsafe |= "FAILSAFE" in status.flags() or "RXLOSS" in status.flags()
-                if fc.BOX_ARM not in status.active_boxes(box_ids) and o.p[2] < 0.1:
-                    break
-                time.sleep(0.1)
-            assert seen_failsafe
-            assert fc.BOX_ARM not in status.active_boxes(box_ids), "the FC did not disarm"
-            assert o.p[2] < 0.1 and z_min < z0 - 0.9, "it did not come down"
-            assert min_tilt_ok
+                upright &= o.R[2, 2] > np.cos(np.radians(35))  # ANGLE mode keeps it level
+                if seen:
+                    flags = seen[-1].flags()
+                    seen_failsafe |= "FAILSAFE" in flags or "RXLOSS" in flags
+                    if fc.BOX_ARM not in seen[-1].active_boxes(box_ids) and o.p[2] < 0.1:
+                        disarmed_at = v.clock() - t_lost
+                        break
+            assert seen_failsafe, [s.flags() for s in seen[-3:]]
+            assert disarmed_at is not None, "the FC did not land and disarm"
+            assert disarmed_at > settings.betaflight.failsafe_delay_s  # stage 1 first: the sticks held
+            assert z_min < z0 - 0.9 and upright
         finally:
             probe.close()
     finally:
@@ -177,12 +222,18 @@ def test_msp_link_loss_triggers_the_fc_failsafe(settings, room):
 
 
 @pytest.mark.slow
-def test_apartment_left_hug_through_the_firmware(settings):
-    """The issue's done-when: the apartment mission in left_hug, the firmware flying."""
-    from vlmppi.modes import resolve_mode
-    from vlmppi.runtime.flight import fly_mode
+def test_apartment_left_hug_through_the_firmware(settings, capsys):
+    """The issue's done-when: `vlmppi fly --vehicle betaflight-sitl --scene apartment --mode left_hug --json`."""
+    from vlmppi.cli import main
 
-    scene = load_scene("apartment", settings.world.scenes_dir)
-    s = fly_mode(settings, scene, resolve_mode("left_hug").index, vehicle_kind="betaflight-sitl").summary
+    os.environ["VLMPPI_RECORD__DIR"] = str(settings.record.dir)
+    try:
+        assert (
+            main(["fly", "--vehicle", "betaflight-sitl", "--scene", "apartment", "--mode", "left_hug", "--json"]) == 0
+        )
+    finally:
+        os.environ.pop("VLMPPI_RECORD__DIR")
+    s = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert s["outcome"] == "goal" and not s["collided"], s
     assert s["mean_lateral_offset_m"] > 0.3  # keeps left of the axis
+    assert s["vehicle"] == "betaflight-sitl" and s["firmware"] == "Betaflight 4.6.0 (SITL)"

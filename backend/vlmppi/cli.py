@@ -368,23 +368,27 @@ def cmd_scenes(args) -> int:
     from .world.scan import MapError, sample_scene_surfaces, write_cloud
     from .world.scene import list_scenes, load_scene
 
+    if args.action == "generate":
+        return _scenes_generate(args)
     settings = Settings()
     if args.action == "list":
         for name in list_scenes(settings.world.scenes_dir):
             sc = load_scene(name, settings.world.scenes_dir)
             print(f"{name:<12} start {tuple(sc.mission.start)}  goal {tuple(sc.mission.goal)}")
         return 0
-    if not args.scene or not args.out:
+    if not args.scene or not args.out_file:
         raise UsageError("scenes export-cloud needs a scene and an output file: export-cloud apartment out.ply")
     if args.spacing <= 0 or args.noise < 0:
         raise UsageError("--spacing must be > 0 and --noise >= 0 (metres)")
     scene = load_scene(args.scene, settings.world.scenes_dir)
     pts = sample_scene_surfaces(scene, spacing_m=args.spacing, noise_m=args.noise, seed=args.seed)
     try:
-        write_cloud(Path(args.out), pts)
+        write_cloud(Path(args.out_file), pts)
     except (MapError, OSError) as e:
         raise UsageError(str(e)) from None
-    print(f"wrote {len(pts)} points of {scene.name} to {args.out} (spacing {args.spacing} m, noise {args.noise} m)")
+    print(
+        f"wrote {len(pts)} points of {scene.name} to {args.out_file} (spacing {args.spacing} m, noise {args.noise} m)"
+    )
     return 0
 
 
@@ -402,6 +406,10 @@ def cmd_schema(args) -> int:
 def cmd_eval(args) -> int:
     from .eval.suite import run_eval
 
+    if args.scenes:
+        return _eval_campaign(args)
+    if args.only or args.partial:
+        raise UsageError("--only and --partial work on the rooms of --scenes DIR")
     settings, scene = _load(args)
     if args.trials < 1:
         raise UsageError("--trials must be at least 1")
@@ -420,6 +428,69 @@ def cmd_eval(args) -> int:
         **{s: {k: v for k, v in d.items() if k != "rows"} for s, d in res["suites"].items()},
     }
     print(json.dumps(summary) if args.json else f"wrote {Path(args.out) / 'report.md'} ({json.dumps(summary)})")
+    return 0
+
+
+def _eval_campaign(args) -> int:
+    """eval --suite modes --scenes DIR: every mode in every room of DIR (eval/campaign.py)."""
+    from .config import Settings
+    from .eval.campaign import run_campaign
+    from .modes import resolve_mode
+
+    if args.suite != "modes":
+        raise UsageError("--scenes DIR flies the modes suite only: give --suite modes")
+    if args.trials < 1:
+        raise UsageError("--trials must be at least 1")
+    folder = Path(args.scenes)
+    if not folder.is_dir():
+        raise UsageError(f"--scenes {folder}: not a folder (make rooms with `vlmppi scenes generate`)")
+    try:
+        modes = [resolve_mode(m).key for m in args.modes.split(",")] if args.modes else None
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    settings = _apply_args(Settings(), args)
+    try:
+        res = run_campaign(
+            settings,
+            folder,
+            args.trials,
+            args.workers,
+            Path(args.out),
+            modes,
+            args.only,
+            progress=not args.json,
+            partial=args.partial,
+        )
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    summary = {"out": str(Path(args.out).resolve()), "wall_s": res["wall_s"], "rooms": res["rooms"], **res["overall"]}
+    print(json.dumps(summary) if args.json else f"wrote {Path(args.out) / 'report.md'} ({json.dumps(summary)})")
+    return 0
+
+
+def _scenes_generate(args) -> int:
+    from .config import Settings
+    from .eval.contact_sheet import room_picture
+    from .world.generate import write_rooms
+    from .world.scene import load_scene
+
+    if args.count < 1 or args.count > 10000:
+        raise UsageError(f"--count must be in 1..10000, got {args.count}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {args.seed}")
+    settings = Settings()
+    out = Path(args.out)
+    rows = write_rooms(args.count, args.seed, out, settings)
+    for r in rows:
+        scene = load_scene(str(out / r["room"]), settings.world.scenes_dir)
+        room_picture(scene, out / r["room"] / "picture.png", title=f"{r['room']}: " + ", ".join(r["features"]))
+    summary = {
+        "out": str(out.resolve()),
+        "rooms": len(rows),
+        "with_route": sum(r["route_exists"] for r in rows),
+        "axis_obstacle": sum(r["axis_obstacle"] for r in rows),
+    }
+    print(json.dumps(summary) if args.json else f"wrote {len(rows)} rooms to {out} ({json.dumps(summary)})")
     return 0
 
 
@@ -584,7 +655,6 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--json", action="store_true")
     e.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
     e.add_argument("--map", help="plan on a scan (.ply, .pcd, .obj, .stl) instead of the scene's geoms")
-    e.set_defaults(fn=cmd_eval)
 
     sv2 = sub.add_parser(
         "sim-vehicle", help="the MuJoCo quadrotor as a PX4-like MAVLink vehicle with an MJPEG FPV camera (real time)"
@@ -605,13 +675,26 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sv2.set_defaults(fn=cmd_sim_vehicle)
 
-    scn = sub.add_parser("scenes", help="the bundled scenes: list them, or export one as a scanned point cloud")
-    scn.add_argument("action", choices=["list", "export-cloud"])
+    e.add_argument(
+        "--scenes", help="a folder of rooms (vlmppi scenes generate): fly every mode in each (--suite modes)"
+    )
+    e.add_argument("--only", help="with --scenes: only rooms whose mission.yaml has this key true (axis_obstacle)")
+    e.add_argument("--partial", action="store_true", help="with --scenes: report the flights done so far, fly none")
+    e.set_defaults(fn=cmd_eval)
+
+    scn = sub.add_parser(
+        "scenes",
+        help="scenes: list the bundled ones, export one as a scanned point cloud, or generate seeded rooms",
+    )
+    scn.add_argument("action", choices=["list", "export-cloud", "generate"])
     scn.add_argument("scene", nargs="?", help="export-cloud: a bundled scene name or an MJCF path")
-    scn.add_argument("out", nargs="?", help="export-cloud: the cloud to write (.ply or .pcd)")
+    scn.add_argument("out_file", nargs="?", metavar="out", help="export-cloud: the cloud to write (.ply or .pcd)")
     scn.add_argument("--spacing", type=float, default=0.03, help="about one point per spacing^2 of surface, metres")
     scn.add_argument("--noise", type=float, default=0.01, help="Gaussian noise on every point, metres (std)")
-    scn.add_argument("--seed", type=int, default=0)
+    scn.add_argument("--seed", type=int, default=0, help="export-cloud: the noise's seed; generate: rooms seed ..")
+    scn.add_argument("--count", type=int, default=20, help="generate: how many rooms")
+    scn.add_argument("--out", default="rooms", help="generate: the folder of rooms")
+    scn.add_argument("--json", action="store_true")
     scn.set_defaults(fn=cmd_scenes)
 
     sc = sub.add_parser("schema", help="the JSON schema of the API messages (shared/api.schema.json)")

@@ -75,6 +75,16 @@ def add_altitude_tracking(J: torch.Tensor, r, w, ctx: GuideContext) -> None:
     add_weighted_square(J, r.p[2] - z_ref, w["w_z"])
 
 
+def add_route_altitude_tracking(J: torch.Tensor, r, w, ctx: GuideContext) -> None:
+    """As ``add_altitude_tracking``, the cruise altitude being the mode's own route's where the planner
+    routes each mode (planning/routes.py: high_fly's route climbs only where the room lets it)."""
+    z_cruise = w["z_cruise"] if r.z_route is None else r.z_route
+    z_ref = altitude_reference(
+        ctx.z_now, z_cruise, ctx.goal[2], r.dist_goal_h, ctx.t, w["z_ramp_s"], w["descend_radius_m"]
+    )
+    add_weighted_square(J, r.p[2] - z_ref, w["w_z"])
+
+
 class HighFly(Mode):
     key = "high_fly"
     name = "High Fly"
@@ -90,9 +100,8 @@ class HighFly(Mode):
     Params = HighFlyParams
 
     def guide_cost(self, r, p: HighFlyParams, ctx: GuideContext) -> torch.Tensor:
-        z_ref = altitude_reference(
-            ctx.z_now, p.z_ref_m, ctx.goal[2], r.dist_goal_h, r.t, p.z_ramp_s, p.descend_radius_m
-        )
+        z_cruise = p.z_ref_m if r.z_route is None else r.z_route  # the route's altitude, when routed
+        z_ref = altitude_reference(ctx.z_now, z_cruise, ctx.goal[2], r.dist_goal_h, r.t, p.z_ramp_s, p.descend_radius_m)
         return guide_cost_high_fly(r, z_ref, p.w_z, p.alpha0, p.alpha_decay, p.eta_max, ctx.horizon_s)
 
     def guide_offset(self, p: HighFlyParams, ctx: GuideContext) -> torch.Tensor:
@@ -101,4 +110,6 @@ class HighFly(Mode):
     def guide_terms(self, p: HighFlyParams, ctx: GuideContext) -> GuideTerms:
         alpha, eta = high_fly_weights(ctx.t, p.alpha0, p.alpha_decay, p.eta_max, ctx.horizon_s)
         tracking = {"w_z": p.w_z, "z_cruise": p.z_ref_m, "z_ramp_s": p.z_ramp_s, "descend_radius_m": p.descend_radius_m}
-        return GuideTerms(linear={"v_long": -alpha, "speed": eta}, rows=[RowTerm(add_altitude_tracking, tracking)])
+        return GuideTerms(
+            linear={"v_long": -alpha, "speed": eta}, rows=[RowTerm(add_route_altitude_tracking, tracking)]
+        )
