@@ -237,3 +237,46 @@ def test_apartment_left_hug_through_the_firmware(settings, capsys):
     assert s["outcome"] == "goal" and not s["collided"], s
     assert s["mean_lateral_offset_m"] > 0.3  # keeps left of the axis
     assert s["vehicle"] == "betaflight-sitl" and s["firmware"] == "Betaflight 4.6.0 (SITL)"
+
+
+def test_serve_betaflight_sitl_arm_takeoff_mission_land_and_emergency_stop(tmp_path, room):
+    """`vlmppi serve --vehicle betaflight-sitl`: the console's vehicle panel on the firmware, in real time
+    (the SITL paced by its own thread): the vehicle and the FC's flags in telemetry, Arm, a guarded Take off,
+    a mission from where the drone is, Land (the drone comes down and disarms), a guarded emergency stop."""
+    import httpx
+
+    from console_server import ConsoleServer
+
+    env = {
+        "OMP_NUM_THREADS": "1",
+        "MKL_NUM_THREADS": "1",
+        "VLMPPI_PLANNING__THREADS": "1",
+        "VLMPPI_WORLD__CACHE_DIR": str(tmp_path / "esdf"),
+        "VLMPPI_RECORD__DIR": str(tmp_path / "runs"),
+    }
+    args = ("--vehicle", "betaflight-sitl", "--scene", str(room.path), "--start", "0,0,1.0", "--goal", "2.5,0,1.0")
+    with ConsoleServer(*args, env=env) as server:
+        post = lambda path, body=None: httpx.post(server.url + path, json=body, timeout=60)  # noqa: E731
+        assert httpx.get(server.url + "/api/health", timeout=5).json()["vehicle"] == "betaflight-sitl"
+        s = server.wait_for(lambda s: s["vehicle"]["link_ok"], 30, "the MSP link")
+        v = s["vehicle"]
+        assert v["kind"] == "betaflight-sitl" and not v["armed"] and v["firmware"] == "Betaflight 4.6.0 (SITL)"
+        assert "on_ground" in v["flags"]
+        r = post("/api/mission/start", {})
+        assert r.status_code == 409 and "disarmed" in r.json()["detail"]
+        r = post("/api/vehicle/emergency-stop", {})
+        assert r.status_code == 422 and "falls" in r.json()["detail"]
+        r = post("/api/vehicle/arm")
+        assert r.status_code == 200, r.text
+        server.wait_for(lambda s: s["vehicle"]["armed"] and "ANGLE" in s["vehicle"]["autopilot_mode"], 20, "armed")
+        assert post("/api/vehicle/takeoff", {}).status_code == 422  # not confirmed
+        r = post("/api/vehicle/takeoff", {"confirm": True})
+        assert r.status_code == 200, r.text
+        server.wait_for(lambda s: "on_ground" not in s["vehicle"]["flags"] and s["position"][2] > 0.9, 60, "the climb")
+        r = post("/api/mission/start", {})
+        assert r.status_code == 200, r.text
+        server.wait_for(lambda s: s["flight_state"] == "flying" and s["position"][0] > 0.5, 90, "under way")
+        r = post("/api/mission/land", {})
+        assert r.status_code == 200, r.text
+        s = server.wait_for(lambda s: not s["vehicle"]["armed"], 90, "landed and disarmed")
+        assert s["position"][2] < 0.15
