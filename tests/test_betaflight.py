@@ -280,3 +280,27 @@ def test_mavlink_odometry_body_frd_velocity():
 def test_enu_round_trip():
     assert np.allclose(frames.world_to_enu([1.0, 2.0, 3.0]), [-2.0, 1.0, 3.0])
     assert np.allclose(frames.enu_to_world(frames.world_to_enu([0.3, -0.4, 0.5])), [0.3, -0.4, 0.5])
+
+
+def test_betaflight_vehicle_without_an_fc_or_odometry_says_what_is_missing():
+    """`--vehicle betaflight`: no FC on the link, or an FC but no ODOMETRY, is a VehicleError naming what to fix."""
+    from vlmppi.config import Settings
+    from vlmppi.vehicle.base import VehicleError
+    from vlmppi.vehicle.betaflight.vehicle import connect_betaflight
+
+    cfg = Settings().betaflight
+    srv = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    srv.bind(("127.0.0.1", 0))
+    port = srv.getsockname()[1]
+    srv.close()  # nothing listens there now
+    with pytest.raises(VehicleError, match="cannot open the MSP link"):
+        connect_betaflight(f"tcp:127.0.0.1:{port}", cfg)
+    srv = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(1)
+    cfg.odometry = "udp:127.0.0.1:0"
+    try:
+        with pytest.raises(VehicleError, match="no MAVLink ODOMETRY"):
+            connect_betaflight(f"tcp:127.0.0.1:{srv.getsockname()[1]}", cfg, odometry_timeout_s=0.3)
+    finally:
+        srv.close()

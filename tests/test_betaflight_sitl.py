@@ -9,6 +9,7 @@ where they fail.
 import json
 import os
 import signal
+import socket
 import time
 
 import numpy as np
@@ -239,6 +240,7 @@ def test_apartment_left_hug_through_the_firmware(settings, capsys):
     assert s["vehicle"] == "betaflight-sitl" and s["firmware"] == "Betaflight 4.6.0 (SITL)"
 
 
+@pytest.mark.slow  # real time (the console's clock): ~50 s, and a loaded machine only slows it
 def test_serve_betaflight_sitl_arm_takeoff_mission_land_and_emergency_stop(tmp_path, room):
     """`vlmppi serve --vehicle betaflight-sitl`: the console's vehicle panel on the firmware, in real time
     (the SITL paced by its own thread): the vehicle and the FC's flags in telemetry, Arm, a guarded Take off,
@@ -280,3 +282,18 @@ def test_serve_betaflight_sitl_arm_takeoff_mission_land_and_emergency_stop(tmp_p
         assert r.status_code == 200, r.text
         s = server.wait_for(lambda s: not s["vehicle"]["armed"], 90, "landed and disarmed")
         assert s["position"][2] < 0.15
+
+
+def test_a_taken_msp_port_is_a_clear_error_not_a_boot_loop(settings, room):
+    """Another process on TCP 5761 (a SITL left behind, someone else's): refused at once, with what to do."""
+    from vlmppi.vehicle.betaflight.sitl import MSP_PORT, BetaflightSitlVehicle, SitlError
+
+    squatter = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    squatter.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    squatter.bind(("127.0.0.1", MSP_PORT))
+    squatter.listen(1)
+    try:
+        with pytest.raises(SitlError, match=f"TCP {MSP_PORT} is taken"):
+            BetaflightSitlVehicle(room, settings)
+    finally:
+        squatter.close()

@@ -201,10 +201,10 @@ def summarize(result: FlightResult, scene: Scene, esdf: Esdf, settings: Settings
     out["stalls"] = sum(1 for e in result.events if e["kind"] == "stall" and e["mode"] in flown)
     out["recoveries"] = sum(1 for e in result.events if e["kind"] == "recovered" and e["mode"] in flown)
     out["route_fallback"] = "; ".join(r["reason"] for r in result.routes if r["fallback"] and r["key"] in flown)
-    if result.tracking_error_m:  # how closely the vehicle flew the plans (the sim's controller, or Betaflight)
-        e = np.asarray(result.tracking_error_m)
-        out["tracking_error_m_rms"] = round(float(np.sqrt(np.mean(e * e))), 4)
-        out["tracking_error_m_max"] = round(float(e.max()), 4)
+    if result.velocity_error_mps:  # how the vehicle flew the PID's commands (the sim's controller, or Betaflight)
+        e = np.asarray(result.velocity_error_mps)
+        out["velocity_error_mps_rms"] = round(float(np.sqrt(np.mean(e * e))), 4)
+        out["velocity_error_mps_max"] = round(float(e.max()), 4)
     return out
 
 

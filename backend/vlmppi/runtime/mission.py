@@ -44,7 +44,8 @@ class FlightResult:
     decisions: list[dict] = field(default_factory=list)  # the selector log
     events: list[dict] = field(default_factory=list)  # progress watch: {t, kind: stall | recovered, mode, message}
     routes: list[dict] = field(default_factory=list)  # each mode's route: exists, fallback, reason, length
-    tracking_error_m: list[float] = field(default_factory=list)  # |p - reference| at each PID tick while flying
+    # |v - the velocity the PID commanded one PID tick earlier| while flying: how the vehicle flies its commands
+    velocity_error_mps: list[float] = field(default_factory=list)
 
     @property
     def reached_goal(self) -> bool:
@@ -83,7 +84,8 @@ class MissionLoop:
         self.plan_t = 0.0
         self.track: list[TrackSample] = []
         self.planner_ms: list[float] = []
-        self.tracking_error_m: list[float] = []
+        self.velocity_error_mps: list[float] = []
+        self._v_cmd_world: np.ndarray | None = None
         self.outcome: str | None = None
         # "fixed" (fly --mode), "initial" (the default until the selector's first answer), "selector", "lock"
         self.mode_source = "fixed" if self.grounding is None else "initial"
@@ -315,9 +317,6 @@ class MissionLoop:
             self.recorder.command(st.t, "instruction", {"text": text, "from": "script"}, True, "sent to the selector")
         if self.flight_state == "waiting" and self.grounding.instruction is None:
             self.resume()  # nothing to wait for: fly the default mode until an instruction comes
-        if self.step_count % self.pid_every == 0 and self.flight_state == "flying" and self.plan is not None:
-            # how far the vehicle is from where the plan it has been flying put it by now (before a replan)
-            self.tracking_error_m.append(float(np.linalg.norm(self.reference().sample(st.t)[0:3] - st.p)))
         if self.step_count % self.plan_every == 0:
             self.plan = self.planner.step(st.x, now_s=st.t)
             self.plan_t = st.t
@@ -330,6 +329,10 @@ class MissionLoop:
             if self.safety is not None:
                 self._safety(st)
             v_b, r = self.tracker.update(st.t, st.p, st.yaw, self.reference(), self.pid_every * self.dt_phys)
+            if self._v_cmd_world is not None and self.flight_state == "flying":
+                self.velocity_error_mps.append(float(np.linalg.norm(st.v - self._v_cmd_world)))
+            c, sn = np.cos(st.yaw), np.sin(st.yaw)  # the command is in the heading frame
+            self._v_cmd_world = np.array([c * v_b[0] - sn * v_b[1], sn * v_b[0] + c * v_b[1], v_b[2]])
             self.vehicle.command(v_b, r)
             self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
             self._check_end(st)
@@ -433,7 +436,7 @@ class MissionLoop:
             decisions=decisions,
             events=self.events,
             routes=self.route_info(),
-            tracking_error_m=self.tracking_error_m,
+            velocity_error_mps=self.velocity_error_mps,
         )
         self.recorder.telemetry(self.telemetry(st))
         self.recorder.close(

@@ -61,18 +61,26 @@ class SitlError(VehicleError):
     """The SITL rig cannot start or died (the message says which part and why)."""
 
 
-def _realtime_priority():
-    """preexec for the firmware and the physics: they run in real time, so they get the priority the
-    companion gave up (a companion started with `nice -n 5` runs them at nice 0, where allowed)."""
-    target = max(0, os.getpriority(os.PRIO_PROCESS, 0) - 5)
+def _die_with_parent():
+    """preexec for the firmware and the physics: they get SIGKILL when the companion dies, however it dies
+    (a SITL left behind holds the fixed ports, and the next one cannot start). In lockstep they need no
+    priority of their own: they keep the companion's niceness."""
+    import ctypes
+
+    libc = ctypes.CDLL(None, use_errno=True)
 
     def apply():
-        try:
-            os.setpriority(os.PRIO_PROCESS, 0, target)
-        except OSError:
-            pass  # not allowed (not root): they keep the companion's niceness
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG (Linux)
 
     return apply
+
+
+def _port_taken(port: int) -> bool:
+    try:
+        socket.create_connection(("127.0.0.1", port), timeout=0.3).close()
+        return True
+    except OSError:
+        return False
 
 
 def quiet_env() -> dict:
@@ -173,7 +181,7 @@ class SitlRig:
             stderr=bridge_log,
             text=True,
             env=quiet_env(),
-            preexec_fn=_realtime_priority(),
+            preexec_fn=_die_with_parent(),
         )
         ready = self.bridge.stdout.readline().split()
         if len(ready) != 2 or ready[0] != "ready":
@@ -219,6 +227,11 @@ class SitlRig:
         self.bridge.stdin.flush()
 
     def _launch_sitl(self) -> None:
+        if _port_taken(MSP_PORT):
+            raise SitlError(
+                f"TCP {MSP_PORT} is taken by another process (a Betaflight SITL not started by vlmppi, or one left "
+                f"behind): stop it first (`ss -ltnp | grep {MSP_PORT}` names it)"
+            )
         (self.dir / "eeprom.bin").unlink(missing_ok=True)  # every boot from the firmware's defaults
         out = open(self.dir / f"sitl-{self.boot_attempts}.log", "w")  # noqa: SIM115 (the child keeps it open)
         self.sitl = subprocess.Popen(
@@ -228,7 +241,7 @@ class SitlRig:
             stderr=subprocess.STDOUT,
             env=quiet_env(),
             start_new_session=True,
-            preexec_fn=_realtime_priority(),
+            preexec_fn=_die_with_parent(),
         )
 
     def _connect_msp(self, timeout_s: float) -> msp.MspClient:
