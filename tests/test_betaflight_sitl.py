@@ -64,7 +64,7 @@ def test_arm_and_a_short_flight_through_the_firmware(settings, room):
     PID's interface), hold, land, disarm: the firmware flies every metre of it. On the left leg the companion
     stalls 0.15 s of wall time before every step (a planner on a loaded machine): in lockstep that only slows
     the simulation, so the height holds as on the forward leg and simulated time is exactly what was asked."""
-    from vlmppi.vehicle.betaflight.sitl import BetaflightSitlVehicle
+    from vlmppi.sim.betaflight_sitl import BetaflightSitlVehicle
 
     v = BetaflightSitlVehicle(room, settings)
     try:
@@ -155,7 +155,7 @@ def test_boot_stall_is_detected_and_recovered(settings, room):
     """A boot that stalls (here: the first SITL process frozen with SIGSTOP, a real stall) is detected,
     killed and the SITL started again until a boot is healthy (the second, or a later one when a boot stalls
     by itself, as about one in eight does), which arms."""
-    from vlmppi.vehicle.betaflight.sitl import BetaflightSitlVehicle
+    from vlmppi.sim.betaflight_sitl import BetaflightSitlVehicle
 
     settings.betaflight.sitl_boot_timeout_s = 3.0
 
@@ -180,7 +180,7 @@ def test_msp_link_loss_triggers_the_fc_failsafe(settings, room):
     """The companion's MSP link (and so its RC stream) drops mid-air: the FC holds the sticks
     failsafe_delay_s, then AUTO-LAND (level, a slow descent) and disarms on its own; the vehicle reports the
     link lost. An observer on the FC's MSP port watches, while simulated time goes on."""
-    from vlmppi.vehicle.betaflight.sitl import MSP_PORT, BetaflightSitlVehicle
+    from vlmppi.sim.betaflight_sitl import MSP_PORT, BetaflightSitlVehicle
 
     settings.betaflight.failsafe_landing_time_s = 10
     v = BetaflightSitlVehicle(room, settings)
@@ -286,7 +286,7 @@ def test_serve_betaflight_sitl_arm_takeoff_mission_land_and_emergency_stop(tmp_p
 
 def test_a_taken_msp_port_is_a_clear_error_not_a_boot_loop(settings, room):
     """Another process on TCP 5761 (a SITL left behind, someone else's): refused at once, with what to do."""
-    from vlmppi.vehicle.betaflight.sitl import MSP_PORT, BetaflightSitlVehicle, SitlError
+    from vlmppi.sim.betaflight_sitl import MSP_PORT, BetaflightSitlVehicle, SitlError
 
     squatter = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     squatter.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)

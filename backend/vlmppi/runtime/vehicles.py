@@ -56,7 +56,7 @@ def _betaflight(settings: Settings, scene: Scene, connect: str | None = None, ya
 
 def _betaflight_sitl(settings: Settings, scene: Scene, connect: str | None = None, yaw: float = 0.0):
     """The Betaflight SITL firmware flying MuJoCo's quadrotor, from the ground below the scene's start."""
-    from ..vehicle.betaflight.sitl import sitl_vehicle_or_error
+    from ..sim.betaflight_sitl import sitl_vehicle_or_error
 
     if connect:
         raise VehicleError("--connect is for a real vehicle; betaflight-sitl starts its own firmware and physics")

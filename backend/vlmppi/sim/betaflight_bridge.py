@@ -9,7 +9,7 @@ and steps. So this process owns time: the firmware sees exactly the simulated ti
 machine runs it. Odometry goes to the companion as MAVLink ODOMETRY over UDP (as a VIO or LiDAR-odometry
 bridge would send it); contacts, counters and the real-time factor as a JSON status datagram.
 
-Run by ``vehicle.betaflight.sitl`` as ``python -m vlmppi.sim.betaflight_bridge CONFIG_JSON``. Lines on stdin:
+Run by ``sim.betaflight_sitl`` as ``python -m vlmppi.sim.betaflight_bridge CONFIG_JSON``. Lines on stdin:
 - ``go``: free-run, paced to real time at most (boot, the FC setup over MSP: the firmware needs time to pass
   to answer MSP). Nothing is sent before it: an FDM packet during the firmware's init can crash it;
 - ``lockstep``: stop free-running; time advances only on a request on the control port (UDP, ``<q`` target

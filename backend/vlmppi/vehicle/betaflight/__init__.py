@@ -1,2 +1,2 @@
 """Betaflight flight controllers over MSP: a real drone (BetaflightVehicle) or the SITL firmware flying
-MuJoCo's quadrotor (BetaflightSitlVehicle, in sitl.py)."""
+MuJoCo's quadrotor (BetaflightSitlVehicle, in sim/betaflight_sitl.py)."""

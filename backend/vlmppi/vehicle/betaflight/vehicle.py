@@ -5,8 +5,8 @@ One control step (``rc_rate_hz``) owns the sticks: it turns the latest command i
 every ``STATUS_PERIOD_S`` it also asks for MSP_STATUS_EX (armed, flight modes, arming-disable flags) and
 now and then MSP_BATTERY_STATE, whose answers the MSP reader hands back (no step waits for a round trip).
 On a real drone a thread runs the steps in wall time, so between two plans of a slow planner the drone
-keeps flying the last velocity (the outer loop holds attitude and climb rate). The SITL (sitl.py) runs the
-same steps in simulated time instead. What happens when something is lost:
+keeps flying the last velocity (the outer loop holds attitude and climb rate). The SITL
+(sim/betaflight_sitl.py) runs the same steps in simulated time instead. What happens when something is lost:
 - odometry older than ``odometry_timeout_s``: the outer loop stops steering, levels the sticks and holds
   the last throttle (the FC keeps the drone level), ``status().flags`` says ODOMETRY_LOST;
 - no MSP answer for ``link_timeout_s``: ``link_ok`` is False; the FC, receiving no RC, runs its own

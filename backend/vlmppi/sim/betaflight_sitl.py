@@ -1,7 +1,7 @@
 """--vehicle betaflight-sitl: the real Betaflight 4.6 firmware (SITL build) flying MuJoCo's quadrotor.
 
 Three processes: the SITL (the flight controller, its own folder for eeprom.bin), the physics bridge
-(sim/betaflight_bridge.py: rigid body and rotors at 1 kHz, FDM out, motors in, ODOMETRY to us) and this
+(betaflight_bridge.py: rigid body and rotors at 1 kHz, FDM out, motors in, ODOMETRY to us) and this
 one (the companion: MSP over TCP 5761, the outer loop, the planner).
 
 Time: the bridge owns it. The firmware's clock is the FDM packets' timestamp (the lockstep patch in
@@ -44,12 +44,12 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from .. import frames
-from ..base import VehicleError, VehicleStatus
-from . import fc, msp
-from .firmware import FirmwareUnavailable, find_binary
-from .odometry import MavlinkOdometry
-from .vehicle import BetaflightVehicle
+from ..vehicle import frames
+from ..vehicle.base import VehicleError, VehicleStatus
+from ..vehicle.betaflight import fc, msp
+from ..vehicle.betaflight.firmware import FirmwareUnavailable, find_binary
+from ..vehicle.betaflight.odometry import MavlinkOdometry
+from ..vehicle.betaflight.vehicle import BetaflightVehicle
 
 log = logging.getLogger(__name__)
 
@@ -147,7 +147,7 @@ class SitlRig:
     # --- start ----------------------------------------------------------------------------------------
 
     def _start(self, scene, settings, yaw, start) -> None:
-        from ...sim.quadrotor import build_sim_model
+        from .quadrotor import build_sim_model
 
         start = scene.mission.start if start is None else np.asarray(start, float)
         probe = build_sim_model(scene, settings, np.array([start[0], start[1], start[2] + 50.0]), yaw)
@@ -526,8 +526,8 @@ class BetaflightSitlVehicle(BetaflightVehicle):
 
     def render_fpv(self) -> np.ndarray:
         """The FPV camera at the odometry pose (a kinematic copy of the bridge's model)."""
-        from ...sim.quadrotor import DRONE_PREFIX
-        from ...sim.render import FpvRenderer
+        from .quadrotor import DRONE_PREFIX
+        from .render import FpvRenderer
 
         if self._renderer is None:
             c = self.settings.camera
