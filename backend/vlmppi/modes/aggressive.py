@@ -42,7 +42,12 @@ class Aggressive(Mode):
     colour = "#ff3b1f"
     colour_name = "red"
     description = "the fastest flight, with tighter safety margins"
-    phrases = ("go as fast as you can", "fly fast, hurry", "maximum speed, be quick", "race to the goal")
+    phrases = (
+        "as fast as possible, full speed",
+        "maximum speed, hurry, tight margins are fine",
+        "rush there quickly, time matters most",
+    )
+    selector_hints = (("speed", 1.0), ("clearance", -0.4))
     Params = AggressiveParams
 
     def guide_cost(self, r, p: AggressiveParams, ctx: GuideContext) -> torch.Tensor:

@@ -20,6 +20,11 @@ class LeftHug(HugMode):
     colour = "#ffd400"
     colour_name = "yellow"
     description = "keeps to the left side, following the left wall"
-    phrases = ("fly along the left wall", "keep to the left side", "stay on the left")
+    phrases = (
+        "keep to the left side and follow the left wall",
+        "fly along the left-hand wall of the room",
+        "pass the obstacles on their left",
+    )
+    selector_hints = (("side", 1.0), ("wall", 0.6))
     Params = LeftHugParams
     side = 1.0

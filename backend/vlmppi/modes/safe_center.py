@@ -32,11 +32,12 @@ class SafeCenter(Mode):
     colour_name = "green"
     description = "stays centred in free space, as far from obstacles as it can"
     phrases = (
-        "fly safely and keep away from obstacles",
-        "stay in the middle of the free space",
-        "keep a safe distance from everything",
-        "be careful, maximum clearance",
+        "stay safe with the most clearance from obstacles",
+        "fly through the middle of the open space, far from walls and furniture",
+        "a careful, cautious flight with a wide safety margin",
+        "avoid coming close to anything in the room",
     )
+    selector_hints = (("clearance", 1.0), ("speed", -0.4))
     Params = SafeCenterParams
 
     def guide_cost(self, r, p: SafeCenterParams, ctx: GuideContext) -> torch.Tensor:

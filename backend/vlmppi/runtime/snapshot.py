@@ -77,11 +77,16 @@ def console_snapshot(
             **sel.model_dump(),
             name=selector_name,
             reads_image=reads_image,
-            last_decision=None if last_decision is None else Decision.model_validate(last_decision),
+            last_decision=None if last_decision is None else _without_prompt(Decision.model_validate(last_decision)),
         ),
         replay=replay,
         events=list(events or [])[-50:],
     ).model_copy(update={"t": round(float(tel.t), 3)})
+
+
+def _without_prompt(d: Decision) -> Decision:
+    """The 25 Hz stream carries the decision without its prompt (a few kB); GET /api/decisions has it."""
+    return d.model_copy(update={"prompt": ""}) if d.prompt else d
 
 
 class FrameSource:
