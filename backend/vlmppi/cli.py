@@ -128,6 +128,9 @@ def _fly_real(args, mode, language: bool) -> int:
     settings = _apply_args(Settings(), args)
     if args.timeout is not None:
         settings.mission.timeout_s = args.timeout
+    sitl = args.vehicle == "betaflight-sitl"
+    if sitl:  # lockstep (as fast as firmware, physics and planner go) unless paced to real time
+        settings.betaflight.sitl_realtime = args.time_scale == 1.0
     try:
         if args.map and args.scene is None:
             if not args.goal:
@@ -153,7 +156,7 @@ def _fly_real(args, mode, language: bool) -> int:
             selector=selector,
             camera_source=args.camera,
             calibration=Path(args.camera_calibration) if args.camera_calibration else None,
-            takeoff=args.takeoff,
+            takeoff=args.takeoff or sitl,  # the SITL's drone starts on the floor below the start
             land=not args.no_land,
             seed=args.seed,
         )
@@ -274,6 +277,8 @@ def cmd_serve(args) -> int:
         raise UsageError("--connect and --camera are for a real vehicle (--vehicle mavlink)")
     if args.scene is None and not (is_real(args.vehicle) and args.map):
         args.scene = "apartment"
+    if args.vehicle == "betaflight-sitl":
+        settings.betaflight.sitl_realtime = True  # the console lives in real time
     try:
         service = MissionService(
             settings,
@@ -599,7 +604,12 @@ def cmd_config(args) -> int:
 
 
 def _vehicle_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--vehicle", default="sim", help="sim (default) | mavlink (PX4 offboard, ArduPilot guided)")
+    p.add_argument(
+        "--vehicle",
+        default="sim",
+        help="sim (default) | mavlink (PX4 offboard, ArduPilot guided) | betaflight (MSP, odometry over MAVLink) | "
+        "betaflight-sitl (the Betaflight 4.6 firmware flying MuJoCo's quadrotor)",
+    )
     p.add_argument(
         "--connect", help="a real vehicle's link: udpin:0.0.0.0:14540, udpout:HOST:PORT, tcp:HOST:PORT, /dev/ttyX:BAUD"
     )

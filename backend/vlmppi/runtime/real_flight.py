@@ -47,7 +47,7 @@ def fly_real(
     camera, _ = make_camera(settings, camera_source, calibration)
     vehicle = None
     try:
-        say(f"connecting to {connect} ...")
+        say(f"connecting to {connect or kind} ...")
         vehicle = make_vehicle(kind, settings, scene, connect=connect)
         st0 = vehicle.status()
         say(f"connected: {st0.firmware or st0.kind}, {st0.autopilot_mode}, {'armed' if st0.armed else 'disarmed'}")
@@ -85,6 +85,9 @@ def fly_real(
             except VehicleError as e:
                 say(f"landing refused: {e}; the drone is the pilot's now")
         flight.summary["vehicle"] = kind
+        flight.summary["firmware"] = st0.firmware
+        if hasattr(vehicle, "sim_figures"):  # the SITL: real-time factor, boots
+            flight.summary.update(vehicle.sim_figures())
         return flight
     except SceneError:
         _safe_end(vehicle, land)
