@@ -31,7 +31,9 @@ world:
   # grid margin around the scene's geoms
   padding_m: 0.5
 planning:
-  # torch device; 'auto' takes cuda when present
+  # fused: the compiled CPU kernel (planning/fused); torch: the reference (and the CUDA path)
+  backend: fused
+  # torch device; 'auto' takes cuda when present (then torch runs)
   device: cpu
   # N per mode
   num_samples: 128
@@ -51,8 +53,8 @@ planning:
   yaw_rate_max_rps: 1.5
   # gamma of eq. 11
   bias_gamma: 0.85
-  # torch intra-op threads; 0 keeps torch's choice
-  threads: 0
+  # compute threads of the planner and the selector's encoder (torch, numba) per process; 1 lets concurrent vlmppi processes share the cores; 0 = the libraries' own choice
+  threads: 1
   nav:
     # per-step distance-to-goal weight
     w_goal: 2.0

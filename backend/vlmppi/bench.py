@@ -1,21 +1,25 @@
-"""Benchmarks measured in one run: the batched ensemble at the paper's size and a large size, the same
-paper-size work as six separate planners, and a headless flight's wall time per sim second."""
+"""Benchmarks measured in one run: the planner step at the paper's size and a large size, with the
+default backend (``paper_size``, ``large``: the fused kernel) and the torch reference
+(``paper_size_reference``, ``large_reference``) back to back in the same process, the same paper-size
+work as six separate planners, a headless flight's wall time, and the start-up of a ``fly``."""
 
 from __future__ import annotations
 
+import os
 import statistics
+import subprocess
+import sys
 import time
 
 import numpy as np
-import torch
 
 from .config import Settings
 from .modes import MODES
-from .planning.ensemble import MppiEnsemble
+from .planning.backend import make_ensemble
 from .world.scene import load_scene
 
 
-def _time_steps(planners: list[MppiEnsemble], x: np.ndarray, iterations: int, warmup: int = 20) -> list[float]:
+def _time_steps(planners: list, x: np.ndarray, iterations: int, warmup: int = 20) -> list[float]:
     out = []
     for i in range(iterations + warmup):
         t0 = time.perf_counter()
@@ -26,7 +30,28 @@ def _time_steps(planners: list[MppiEnsemble], x: np.ndarray, iterations: int, wa
     return out
 
 
-def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool = True) -> dict:
+def _figure(times: list[float], shape: list[int], backend: str) -> dict:
+    med = statistics.median(times)
+    return {
+        "shape": shape,
+        "backend": backend,
+        "median_ms": round(med, 3),
+        "p90_ms": round(float(np.percentile(times, 90)), 3),
+        "state_steps_per_s": round(int(np.prod(shape)) / (med / 1e3)),
+    }
+
+
+def startup_seconds(scene_name: str = "apartment") -> float:
+    """Wall time of a ``vlmppi fly`` that ends at its first planner steps (0.05 s of sim time, no
+    record): process start, imports, scene, ESDF from the cache, kernels from their cache, the first
+    steps, exit. An upper bound of the time to the first planner step."""
+    cmd = [sys.executable, "-m", "vlmppi.cli", "fly", "--scene", scene_name, "--timeout", "0.05", "--no-record"]
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True, env=os.environ.copy())
+    return time.perf_counter() - t0
+
+
+def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool = True, startup: bool = True) -> dict:
     from .runtime.flight import fly_mode, world_for
 
     settings = Settings()
@@ -35,34 +60,32 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
     x = np.concatenate([scene.mission.start, [0.0, 0.0, 0.0, 0.0]])
     r = settings.vehicle.radius_m
     K = len(MODES)
+    default = settings.planning.backend
 
-    def ens(n, h, modes=None):
-        return MppiEnsemble(
-            settings.planning, settings.modes, esdf, scene.mission, r, modes=modes, num_samples=n, horizon=h
-        )
+    def ens(n, h, modes=None, backend=default):
+        cfg = settings.planning.model_copy(update={"backend": backend})
+        return make_ensemble(cfg, settings.modes, esdf, scene.mission, r, modes=modes, num_samples=n, horizon=h)
 
     N, H = settings.planning.num_samples, settings.planning.horizon
-    paper = _time_steps([ens(N, H)], x, iterations)
-    separate = _time_steps([ens(N, H, modes=[k]) for k in range(K)], x, iterations)
-    large = _time_steps([ens(1024, 64)], x, max(30, iterations // 4), warmup=5)
-    med = statistics.median
-    res = {
-        "paper_size": {
-            "shape": [K, N, H],
-            "median_ms": round(med(paper), 3),
-            "p90_ms": round(float(np.percentile(paper, 90)), 3),
-            "state_steps_per_s": round(K * N * H / (med(paper) / 1e3)),
-        },
-        "large": {
-            "shape": [K, 1024, 64],
-            "median_ms": round(med(large), 3),
-            "state_steps_per_s": round(K * 1024 * 64 / (med(large) / 1e3)),
-        },
-        "separate": {"median_ms": round(med(separate), 3)},
-        "separate_over_batched": round(med(separate) / med(paper), 2),
-        "torch_threads": torch.get_num_threads(),
-        "device": settings.planning.device,
+    res: dict = {}
+    if startup:  # first, while nothing of this process competes for the cores
+        res["startup_s"] = round(startup_seconds(scene_name), 3)
+    small, big = ens(N, H), ens(1024, 64)
+    small_ref, big_ref = ens(N, H, backend="torch"), ens(1024, 64, backend="torch")
+    res["paper_size"] = _figure(_time_steps([small], x, iterations), [K, N, H], small.backend)
+    res["paper_size_reference"] = _figure(_time_steps([small_ref], x, iterations), [K, N, H], "torch")
+    large_iters = max(30, iterations // 4)
+    res["large"] = _figure(_time_steps([big], x, large_iters, warmup=5), [K, 1024, 64], big.backend)
+    res["large_reference"] = _figure(_time_steps([big_ref], x, large_iters, warmup=5), [K, 1024, 64], "torch")
+    res["fused_speedup"] = {
+        "paper_size": round(res["paper_size_reference"]["median_ms"] / res["paper_size"]["median_ms"], 2),
+        "large": round(res["large_reference"]["median_ms"] / res["large"]["median_ms"], 2),
     }
+    separate = _time_steps([ens(N, H, modes=[k]) for k in range(K)], x, iterations)
+    res["separate"] = {"median_ms": round(statistics.median(separate), 3), "backend": default}
+    res["separate_over_batched"] = round(statistics.median(separate) / res["paper_size"]["median_ms"], 2)
+    res["threads"] = settings.planning.threads
+    res["device"] = settings.planning.device
     if flight:
         t0 = time.perf_counter()
         f = fly_mode(settings, scene, 1, seed=0, esdf=esdf)  # safe_center: the longest of the modes
@@ -70,6 +93,7 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
         sim = f.summary["time_s"]
         res["flight"] = {
             "mode": "safe_center",
+            "backend": default,
             "sim_s": sim,
             "wall_s": round(wall, 3),
             "realtime_factor": round(sim / wall, 2),

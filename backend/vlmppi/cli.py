@@ -259,7 +259,9 @@ def cmd_eval(args) -> int:
 def cmd_bench(args) -> int:
     from .bench import run_bench
 
-    res = run_bench(iterations=args.iterations, scene_name=args.scene, flight=not args.no_flight)
+    res = run_bench(
+        iterations=args.iterations, scene_name=args.scene, flight=not args.no_flight, startup=not args.no_startup
+    )
     if args.json:
         print(json.dumps(res))
     else:
@@ -365,6 +367,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--iterations", type=int, default=200)
     b.add_argument("--scene", default="apartment")
     b.add_argument("--no-flight", action="store_true", help="skip the 15 s headless flight timing")
+    b.add_argument("--no-startup", action="store_true", help="skip startup_s (a `fly` in a new process)")
     b.add_argument("--json", action="store_true")
     b.set_defaults(fn=cmd_bench)
 
@@ -398,15 +401,24 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def main(argv: list[str] | None = None) -> int:
-    from .world.scene import SceneError
+def _is_scene_error(e: Exception) -> bool:
+    """A SceneError, checked without importing world.scene (it imports MuJoCo): if that module was
+    never imported, nothing raised one."""
+    scene = sys.modules.get("vlmppi.world.scene")
+    return scene is not None and isinstance(e, scene.SceneError)
 
+
+def main(argv: list[str] | None = None) -> int:
+    # one BLAS/OpenMP thread per process unless the user chose: concurrent vlmppi processes then share
+    # the cores instead of spinning against each other (planning.threads sets the planner's own)
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
     ap = build_parser()
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
     try:
         return args.fn(args)
-    except (UsageError, SceneError) as e:
+    except UsageError as e:
         print(f"vlmppi {args.cmd}: error: {e}", file=sys.stderr)
         return USAGE_ERROR
     except KeyboardInterrupt:
@@ -415,6 +427,9 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except Exception as e:  # a bug, not bad input: one line, the traceback with --verbose
+        if _is_scene_error(e):
+            print(f"vlmppi {args.cmd}: error: {e}", file=sys.stderr)
+            return USAGE_ERROR
         if args.verbose:
             raise
         print(

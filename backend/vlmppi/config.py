@@ -158,7 +158,11 @@ class ModesConfig(BaseModel):
 
 
 class PlanningConfig(BaseModel):
-    device: str = Field("cpu", description="torch device; 'auto' takes cuda when present")
+    backend: Literal["fused", "torch"] = Field(
+        "fused",
+        description="fused: the compiled CPU kernel (planning/fused); torch: the reference (and the CUDA path)",
+    )
+    device: str = Field("cpu", description="torch device; 'auto' takes cuda when present (then torch runs)")
     num_samples: int = Field(128, ge=1, description="N per mode")
     horizon: int = Field(32, ge=2, description="H steps")
     dt_s: float = Field(0.1, gt=0, description="planner step")
@@ -169,7 +173,12 @@ class PlanningConfig(BaseModel):
     a_max_mps2: float = Field(3.0, gt=0)
     yaw_rate_max_rps: float = Field(1.5, gt=0)
     bias_gamma: float = Field(0.85, gt=0, lt=1, description="gamma of eq. 11")
-    threads: int = Field(0, ge=0, description="torch intra-op threads; 0 keeps torch's choice")
+    threads: int = Field(
+        1,
+        ge=0,
+        description="compute threads of the planner and the selector's encoder (torch, numba) per process; "
+        "1 lets concurrent vlmppi processes share the cores; 0 = the libraries' own choice",
+    )
     nav: NavConfig = NavConfig()
     collision: CollisionConfig = CollisionConfig()
 

@@ -10,7 +10,6 @@ between calls.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -23,19 +22,9 @@ from . import costs
 from .dynamics import rollout, sum_components
 from .guides import EnsembleGuide
 from .memory import tune_allocator
+from .result import PlanResult, heading_to_goal  # noqa: F401  (heading_to_goal: callers import it from here)
 
 tune_allocator()
-
-
-@dataclass
-class PlanResult:
-    modes: list[int]  # mode index of each row
-    states: np.ndarray  # (K, H+1, 7) optimal trajectory of each mode, row 0 = the state planned from
-    times: np.ndarray  # (H+1,) seconds from the planning time
-    feasible: np.ndarray  # (K,) bool: the trajectory keeps the drone's hull out of every obstacle
-    min_gap: np.ndarray  # (K,) metres, smallest hull clearance along it
-    cost: np.ndarray  # (K,) cost of each mode's mean sequence before this update
-    compute_ms: float
 
 
 def resolve_device(device: str) -> str:
@@ -237,8 +226,3 @@ class MppiEnsemble:
         )
         out.compute_ms = (_time.perf_counter() - t0) * 1e3
         return out
-
-
-def heading_to_goal(mission: Mission) -> float:
-    n = mission.n_long
-    return math.atan2(n[1], n[0])

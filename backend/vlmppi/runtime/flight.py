@@ -13,7 +13,8 @@ import numpy as np
 from ..config import Settings
 from ..eval.metrics import flight_summary
 from ..modes import MODES
-from ..planning.ensemble import MppiEnsemble, heading_to_goal
+from ..planning.backend import make_ensemble
+from ..planning.result import heading_to_goal
 from ..sim.vehicle import MujocoVehicle
 from ..world.esdf import Esdf, load_or_build_esdf
 from ..world.scene import Scene, SceneError
@@ -73,7 +74,8 @@ def fly_mode(
     recorder = recorder_for(settings, scene, record, {"mode": MODES[mode].key, "seed": seed})
     yaw0 = heading_to_goal(scene.mission)
     vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
-    planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, seed=seed)
+    r = settings.vehicle.radius_m
+    planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
     loop = MissionLoop(
         settings=settings,
         scene=scene,
@@ -117,8 +119,8 @@ def fly_language(
     yaw0 = heading_to_goal(scene.mission)
     vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
     r = settings.vehicle.radius_m
-    planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
-    query_planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
+    planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
+    query_planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
     grounding = GroundingScheduler(
         settings.grounding,
         selector,

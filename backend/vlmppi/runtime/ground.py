@@ -12,7 +12,8 @@ from ..grounding.scheduler import check_instruction
 from ..grounding.selectors import SelectorError, make_selector
 from ..grounding.selectors.base import Candidates
 from ..modes import MODES
-from ..planning.ensemble import MppiEnsemble, heading_to_goal
+from ..planning.backend import make_ensemble
+from ..planning.result import heading_to_goal
 from ..sim.vehicle import MujocoVehicle
 from ..world.scene import Scene
 from .flight import world_for
@@ -33,7 +34,7 @@ def ground(
     vehicle = MujocoVehicle(scene, settings, yaw=heading_to_goal(scene.mission))
     try:
         st = vehicle.state()
-        planner = MppiEnsemble(
+        planner = make_ensemble(
             settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, seed=seed
         )
         for _ in range(iterations):

@@ -6,20 +6,25 @@ is due. The planner always plans all six modes; the tracker follows the selected
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..config import Settings
 from ..control.pid import PidTracker, Reference
 from ..modes import MODES
-from ..planning.ensemble import MppiEnsemble, PlanResult
+from ..planning.result import PlanResult
 from ..vehicle.base import Vehicle, VehicleState
 from ..world.esdf import Esdf
 from ..world.scene import Scene
 from .clock import SimClock
 from .recording import NullRecorder
+
+if TYPE_CHECKING:  # the planner's backend is chosen at run time (planning/backend.py)
+    from ..planning.ensemble import MppiEnsemble
 
 
 @dataclass
@@ -163,7 +168,7 @@ class MissionLoop:
         else:
             x_pred = self.reference().sample(st.t + L)  # along the trajectory being flown
         qp = self.query_planner
-        qp.U = self.planner.U.clone()
+        qp.U = copy.deepcopy(self.planner.U)  # a numpy array or a tensor, by backend
         qp.shift(L)
         for _ in range(self.settings.grounding.query_iterations):
             cand = qp.step(x_pred)

@@ -21,7 +21,8 @@ from ..grounding.overlay import encode_jpeg, fpv_overlay
 from ..grounding.scheduler import GroundingScheduler, check_instruction
 from ..grounding.selectors import make_selector
 from ..modes import MODES, resolve_mode
-from ..planning.ensemble import MppiEnsemble, heading_to_goal
+from ..planning.backend import make_ensemble
+from ..planning.result import heading_to_goal
 from ..sim.vehicle import MujocoVehicle
 from ..world.scene import Scene, load_scene
 from .clock import WallClock
@@ -89,10 +90,10 @@ class MissionService(FrameSource):
             scene=scene,
             esdf=esdf,
             vehicle=vehicle,
-            planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r),
+            planner=make_ensemble(s.planning, s.modes, esdf, scene.mission, r),
             clock=WallClock(self.time_scale),
             grounding=grounding,
-            query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919),
+            query_planner=make_ensemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919),
         )
         if self._instruction:
             grounding.set_instruction(self._instruction)

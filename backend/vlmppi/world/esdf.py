@@ -10,14 +10,17 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
-import torch
 from scipy import ndimage
 from scipy.spatial import ConvexHull
 
 from .scene import Scene, StaticGeom
+
+if TYPE_CHECKING:  # torch is imported when a torch lookup is first made: the fused planner needs none
+    import torch
 
 log = logging.getLogger(__name__)
 ESDF_FORMAT = 2  # bump when the construction changes so stale caches are rebuilt
@@ -62,15 +65,21 @@ class Esdf:
 
     def __post_init__(self):
         self.shape = np.array(self.grid.shape)
+        self._t_cells = None
+
+    def _torch_tables(self) -> None:
+        import torch
+
         g = torch.as_tensor(self.grid, dtype=torch.float32)
         # the 8 corner values of every cell in one row, so a lookup is one row gather and three lerps
         nx, ny, nz = (int(v) for v in self.shape)
         g = torch.nn.functional.pad(g[None, None], (0, 1, 0, 1, 0, 1), mode="replicate")[0, 0]
         corners = [g[i : i + nx, j : j + ny, k : k + nz] for i in (0, 1) for j in (0, 1) for k in (0, 1)]
-        self._t_cells = torch.stack(corners, dim=-1).reshape(-1, 8).contiguous().to(self.device)
+        cells = torch.stack(corners, dim=-1).reshape(-1, 8).contiguous().to(self.device)
         self._origin = torch.as_tensor(self.origin, dtype=torch.float32, device=self.device)
         self._hi = torch.as_tensor(self.shape - 1 - 1e-4, dtype=torch.float32, device=self.device)
         self._strides = torch.tensor([ny * nz, nz, 1], dtype=torch.float32, device=self.device)
+        self._t_cells = cells
 
     @property
     def lo(self) -> np.ndarray:
@@ -85,10 +94,14 @@ class Esdf:
 
     def query(self, points: torch.Tensor) -> torch.Tensor:
         """Trilinear signed distance at points (..., 3); points outside the grid take the border value."""
-        return self.query_planar(torch.movedim(points, -1, 0))
+        return self.query_planar(points.movedim(-1, 0))
 
     def query_planar(self, p: torch.Tensor) -> torch.Tensor:
         """The same lookup for points given components first, p (3, ...) (the planner's layout)."""
+        import torch
+
+        if self._t_cells is None:
+            self._torch_tables()
         extra = (1,) * (p.dim() - 1)
         idx = (p - self._origin.view(3, *extra)) * (1.0 / self.voxel)
         idx = torch.minimum(idx.clamp_(min=0.0), self._hi.view(3, *extra))
@@ -134,9 +147,10 @@ class Esdf:
         return (c0 * (1 - fz) + c1 * fz).reshape(shape)
 
     def query_np(self, points: np.ndarray) -> np.ndarray:
-        with torch.no_grad():
-            t = torch.as_tensor(np.asarray(points, dtype=np.float32), device=self.device)
-            return self.query(t).cpu().numpy()
+        """Trilinear distance at points (..., 3) in numpy (float32, as the torch lookup gives): checks and
+        metrics need no torch."""
+        p = np.asarray(points, dtype=np.float64)
+        return self.query_planar_np(np.moveaxis(p, -1, 0)).astype(np.float32)
 
 
 def _mesh_sdf(g: StaticGeom, pts: np.ndarray, grid_shape: tuple, voxel: float) -> np.ndarray:

@@ -1,0 +1,173 @@
+"""FusedEnsemble: the ensemble's step as three compiled kernels (numba), numpy state, no torch.
+
+The same planner as ensemble.MppiEnsemble (same settings, same interface, same PlanResult), computed
+differently: one pass over all K x N samples per stage instead of ~60 torch ops, and its own noise
+stream (noise.py) keyed by the seed. The torch reference stays the definition: tests/test_fused.py
+pins this step to MppiEnsemble given the same samples, every mode, and each term to costs.py.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numba
+import numpy as np
+
+from ...modes import MODES
+from ..result import PlanResult, heading_to_goal
+from . import kernel, noise, tables
+
+f32 = np.float32
+
+
+class FusedUnsupported(Exception):
+    """A mode the kernel has no coefficients for (a plug-in): use the torch reference."""
+
+
+class FusedEnsemble:
+    backend = "fused"
+
+    def __init__(
+        self,
+        cfg,
+        modes_cfg,
+        esdf,
+        mission,
+        drone_radius_m: float,
+        modes: list[int] | None = None,
+        seed: int = 0,
+        num_samples: int | None = None,
+        horizon: int | None = None,
+    ):
+        self.cfg, self.modes_cfg, self.esdf, self.mission = cfg, modes_cfg, esdf, mission
+        self.radius = float(drone_radius_m)
+        self.modes = list(range(len(MODES))) if modes is None else list(modes)
+        self.K = len(self.modes)
+        self.N = int(num_samples or cfg.num_samples)
+        self.H = int(horizon or cfg.horizon)
+        if self.N * 4 % 2:
+            raise ValueError("the fused step needs an even number of noise samples")  # 4 N is always even
+        self.dt = float(cfg.dt_s)
+        self.device = "cpu"
+        self.seed = int(seed)
+        self._draws = 0
+        self.threads = int(cfg.threads)
+        if self.threads > 1:
+            numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
+        self._score = kernel.score_parallel if self.threads > 1 else kernel.score
+        K, N, H = self.K, self.N, self.H
+        self.sigma = np.asarray(cfg.sigma, dtype=f32)
+        self.u_hi = np.array([cfg.a_max_mps2] * 3 + [cfg.yaw_rate_max_rps], dtype=f32)
+        self._u_hi64 = self.u_hi.astype(np.float64)
+        self.t = (np.arange(1, H + 1) * self.dt).astype(f32)
+        self._times = np.arange(H + 1, dtype=np.float64) * self.dt
+        self.yaw_goal = heading_to_goal(mission)
+        self.const = tables.shared_constants(cfg, mission, self.radius, self.yaw_goal)
+        self._cells, self._frame = tables.esdf_tables(esdf)
+        self._grid = np.asarray(esdf.grid, dtype=np.float32)
+        self._origin = np.asarray(esdf.origin, dtype=np.float64)
+        self._hi = np.asarray(esdf.shape - 1 - 1e-4, dtype=np.float64)
+        self.U = np.zeros((4, K, H), dtype=f32)  # learned on top of the bias
+        self._mean = np.empty((4, K, H), dtype=f32)
+        self._eps = np.empty((4, K, N, H), dtype=f32)
+        self._u = np.empty((4, K, N, H), dtype=f32)
+        self._S = np.empty((K, N), dtype=f32)
+        self._w = np.empty((K, N), dtype=f32)
+        self._acc = np.empty((4, H), dtype=f32)
+        self._last_time: float | None = None
+        self._shift_s: float | None = None
+        self.refresh_mode_params()
+
+    # --- parameters --------------------------------------------------------------------------------
+
+    def mode_cfg(self, index: int):
+        return getattr(self.modes_cfg, MODES[index].key)
+
+    def refresh_mode_params(self) -> None:
+        """Re-read the per-mode settings into the kernel's tables (call after changing ``modes_cfg``)."""
+        K, H = self.K, self.H
+        coef = np.zeros((K, tables.N_COEF))
+        per_step = np.zeros((K, tables.N_STEP, H))
+        bias = np.zeros((4, K))
+        w_margin = self.cfg.collision.w_margin
+        nl, nt = np.asarray(self.mission.n_long, float), np.asarray(self.mission.n_lat, float)
+        for k, i in enumerate(self.modes):
+            key, mc = MODES[i].key, self.mode_cfg(i)
+            rows = tables.mode_coefficients(
+                key, mc, mc.v_max_mps, w_margin if mc.nominal_margin else 0.0, self.t.astype(np.float64), H * self.dt
+            )
+            if rows is None:
+                raise FusedUnsupported(f"mode {key!r} has no fused guide")
+            coef[k], per_step[k] = rows
+            bl, bt, bz, br = mc.bias  # eq. 11: mu_bias in the mission frame -> world
+            a = bl * nl + bt * nt + np.array([0.0, 0.0, bz])
+            bias[:, k] = [a[0], a[1], a[2], br]
+        self.coef, self.per_step = coef.astype(f32), per_step.astype(f32)
+        decay = self.cfg.bias_gamma ** np.arange(H, dtype=np.float64)
+        self.bias = (bias[:, :, None] * decay).astype(f32)  # (4, K, H)
+
+    # --- one iteration -----------------------------------------------------------------------------
+
+    def shift(self, elapsed_s: float) -> None:
+        """Warm start: advance every nominal sequence by elapsed_s (as MppiEnsemble.shift)."""
+        s = round(elapsed_s / self.dt, 9)
+        if s <= 0:
+            return
+        if self._shift_s != s:
+            j = np.arange(self.H)
+            i = np.floor(j + s).astype(np.int64)
+            f = (j + s) - i
+            M = np.zeros((self.H + 2, self.H))
+            M[np.minimum(i, self.H), j] += 1.0 - f
+            M[np.minimum(i + 1, self.H + 1), j] += f
+            self._shift_s = s
+            self._shift_M = M[: self.H].astype(f32)
+        self.U = self.U @ self._shift_M
+
+    def reset(self) -> None:
+        self.U[:] = 0.0
+        self._last_time = None
+
+    def draw_noise(self) -> np.ndarray:
+        """The next (4, K, N, H) standard normals of this planner's stream (sample 0 of each mode, its
+        mean, ignores them)."""
+        noise.fill_standard_normal(self._eps, np.uint64(noise.stream_key(self.seed, self._draws)))
+        self._draws += 1
+        return self._eps
+
+    def step(self, state: np.ndarray, now_s: float | None = None, eps: np.ndarray | None = None) -> PlanResult:
+        """One MPPI iteration for every mode from ``state`` = [p, v, yaw] at time ``now_s``; ``eps``
+        (4, K, N, H) replaces the drawn noise (tests pin the step to the reference with it; its sample 0
+        is ignored, as the reference's)."""
+        t0 = time.perf_counter()
+        if now_s is not None:
+            if self._last_time is not None:
+                self.shift(now_s - self._last_time)
+            self._last_time = now_s
+        x64 = np.asarray(state, dtype=np.float64)
+        d0 = self.esdf.distance_at(x64[0:3])
+        eps = self.draw_noise() if eps is None else np.ascontiguousarray(eps, dtype=f32)
+        mean = np.add(self.U, self.bias, out=self._mean)
+        S = self._S
+        self._score(
+            x64.astype(f32), mean, eps, self.sigma, self.u_hi, self.coef, self.per_step, self.const,
+            self._cells, self._frame, f32(d0), f32(x64[2]), self._u, S,
+        )  # fmt: skip
+        cost = S[:, 0].astype(np.float64)
+        kernel.update(self.U, mean, self._u, S, 1.0 / self.cfg.temperature, f32(self.cfg.step_size), self._w, self._acc)
+        states = np.empty((self.K, self.H + 1, 7))
+        min_gap = np.empty(self.K)
+        feasible = np.empty(self.K, dtype=np.bool_)
+        kernel.optimal(
+            self.U, self.bias, self._u_hi64, x64, self.dt, self._grid, self._origin, 1.0 / self.esdf.voxel,
+            self._hi, self.radius, d0, self.cfg.collision.feasible_clearance_m, states, min_gap, feasible,
+        )  # fmt: skip
+        return PlanResult(
+            modes=list(self.modes),
+            states=states,
+            times=self._times,
+            feasible=feasible,
+            min_gap=min_gap,
+            cost=cost,
+            compute_ms=(time.perf_counter() - t0) * 1e3,
+        )

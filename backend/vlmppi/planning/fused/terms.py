@@ -1,0 +1,197 @@
+"""The cost terms of one state, as scalar compiled functions: the fused kernel's twin of costs.py.
+
+One function per term (J_nav, the contact test, J_coll, the control effort, and the pieces of the
+guide costs of eq. 6-10), each written as costs.py writes it, in float32. ``guide_frame`` computes,
+in one place, the quantities every guide reads (e_lat, progress along the axis, v_long, the vector to
+the goal, its horizontal and full length): to measure the guides against another frame (a mode's
+route, a cost-to-go field), change it there. tests/test_fused.py pins each term to costs.py.
+
+The kernel runs one sample at a time through the horizon; branches are on per-mode weights only.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from . import tables as T
+
+jit = numba.njit(cache=True, inline="always", error_model="numpy", fastmath=True)
+f32 = np.float32
+_TWO_PI = f32(2.0 * math.pi)
+_INV_TWO_PI = f32(1.0 / (2.0 * math.pi))
+
+
+@jit
+def cos32(x):
+    """cos x for any float32 x: reduced to [-pi, pi], then 1 - 2 sin^2(x/2) with sin as a Taylor
+    polynomial of degree 11 (error < 1e-7; math.cos would be a libm call that stops vectorisation)."""
+    x = x - _TWO_PI * np.floor(x * _INV_TWO_PI + f32(0.5))  # np.floor stays float32; math.floor is an int
+    h = f32(0.5) * x
+    h2 = h * h
+    s = f32(1.0 / 362880.0) + h2 * f32(-1.0 / 39916800.0)
+    s = f32(-1.0 / 5040.0) + h2 * s
+    s = f32(1.0 / 120.0) + h2 * s
+    s = f32(-1.0 / 6.0) + h2 * s
+    s = h * (f32(1.0) + h2 * s)
+    return f32(1.0) - f32(2.0) * s * s
+
+
+@jit
+def positive(x):
+    return max(x, f32(0.0))
+
+
+@jit
+def esdf_distance(px, py, pz, grid, frame):
+    """Trilinear signed distance at (px, py, pz), as Esdf.query_planar: clamped to the grid, the cell's
+    eight corners read from the flattened grid (a 1.2 MB grid stays in L2; the reference's table of
+    eight corners per cell is 8x that), lerps along x, then y, then z."""
+    ix = min(max((px - frame[0]) * frame[3], f32(0.0)), frame[4])
+    iy = min(max((py - frame[1]) * frame[3], f32(0.0)), frame[5])
+    iz = min(max((pz - frame[2]) * frame[3], f32(0.0)), frame[6])
+    i, j, k = np.int32(ix), np.int32(iy), np.int32(iz)  # >= 0: truncation is floor
+    fx, fy, fz = ix - f32(i), iy - f32(j), iz - f32(k)
+    sx, sy = np.int32(frame[7]), np.int32(frame[8])
+    r = i * sx + j * sy + k  # corner (0, 0, 0); the others at +1 (z), +sy (y), +sx (x)
+    x00 = grid[r] + fx * (grid[r + sx] - grid[r])
+    x01 = grid[r + 1] + fx * (grid[r + sx + 1] - grid[r + 1])
+    x10 = grid[r + sy] + fx * (grid[r + sx + sy] - grid[r + sy])
+    x11 = grid[r + sy + 1] + fx * (grid[r + sx + sy + 1] - grid[r + sy + 1])
+    y0 = x00 + fy * (x10 - x00)
+    y1 = x01 + fy * (x11 - x01)
+    return y0 + fz * (y1 - y0)
+
+
+@jit
+def guide_frame(px, py, pz, vx, vy, vz, const):
+    """The quantities the guides read, from position and velocity: e_lat (+ = left of the mission
+    axis), progress along it, v_long = v . n_long, g = goal - p, |g| horizontally and in full."""
+    rx, ry = px - const[T.C_START_X], py - const[T.C_START_Y]
+    e_lat = rx * const[T.C_NLAT_X] + ry * const[T.C_NLAT_Y]
+    progress = rx * const[T.C_NLONG_X] + ry * const[T.C_NLONG_Y]
+    v_long = vx * const[T.C_NLONG_X] + vy * const[T.C_NLONG_Y]
+    gx, gy, gz = const[T.C_GOAL_X] - px, const[T.C_GOAL_Y] - py, const[T.C_GOAL_Z] - pz
+    dist_h = math.sqrt(gx * gx + gy * gy)
+    dist = math.sqrt(dist_h * dist_h + gz * gz)
+    return e_lat, progress, v_long, gx, gy, gz, dist_h, dist
+
+
+@jit
+def fade(dist_h, const):
+    """phi(x) = min(d_goal_h / r_slow, 1): the guides fade out near the goal."""
+    return min(dist_h * const[T.C_INV_SLOW_R], f32(1.0))
+
+
+@jit
+def nav_cost(dist, speed, v_max, yaw, phi, const):
+    """J_nav of one state (costs.nav_cost without the terminal term, which the kernel adds at t = H)."""
+    over = positive(speed - v_max)
+    cost = const[T.C_W_GOAL] * dist + const[T.C_W_SPEED] * over * over
+    cost += const[T.C_W_YAW] * (f32(1.0) - cos32(yaw - const[T.C_YAW_GOAL]))
+    return cost + const[T.C_W_ARRIVE] * speed * speed * (f32(1.0) - phi)
+
+
+@jit
+def contact(d_prev, d, step_len, radius):
+    """costs.collisions for one step: the state's hull reaches an obstacle, or the segment that led to
+    it is not covered by the two free balls of radius d_prev and d (it may cross a thin wall)."""
+    return (d_prev + d < step_len) | (d < radius)
+
+
+@jit
+def collision_cost(crashed, gap, w_margin, const):
+    """J_coll of one state: hit_cost once crashed (carried to the horizon's end), plus the nominal
+    margin w_margin (eps_nom - gap)_+^2."""
+    short = positive(const[T.C_EPS_NOM] - gap)
+    return const[T.C_HIT_COST] * f32(crashed) + w_margin * short * short
+
+
+@jit
+def control_cost(ax, ay, az, yaw_rate, const):
+    """1/2 w_ctrl u^T Sigma^-1 u of one step (eq. 2)."""
+    return (
+        const[T.C_CTRL_AX] * ax * ax
+        + const[T.C_CTRL_AY] * ay * ay
+        + const[T.C_CTRL_AZ] * az * az
+        + const[T.C_CTRL_R] * yaw_rate * yaw_rate
+    )
+
+
+@jit
+def axis_deviation_sq(pz, e_lat, progress, const):
+    """||e_lat||^2 of eq. 6-7: horizontal offset and height off the start-goal line (costs.axis_deviation_sq)."""
+    s = min(max(progress * const[T.C_INV_LENGTH], f32(0.0)), f32(1.0))
+    dz = pz - const[T.C_START_Z] - s * const[T.C_RISE]
+    return e_lat * e_lat + dz * dz
+
+
+@jit
+def hug_cost(e_lat, w_trk, ref, wrong_way, w_barr):
+    """Eq. 8: w_trk (e_lat - s_k delta_ref)^2 + w_barr max(0, -s_k e_lat)^2."""
+    err = e_lat - ref
+    wrong = positive(wrong_way * e_lat)
+    return w_trk * err * err + w_barr * wrong * wrong
+
+
+@jit
+def clearance_reward(d, w_clr, d_max):
+    """Eq. 7's -w_clr min(d(x), d_max)."""
+    return -w_clr * min(d, d_max)
+
+
+@jit
+def high_fly_reference(z_now, z_cruise, z_goal, dist_h, t, z_ramp_s, descend_r):
+    """z_ref(t) of eq. 9 (costs.high_fly_reference)."""
+    s = min(max(dist_h / max(descend_r, f32(1e-9)), f32(0.0)), f32(1.0))
+    s = s if descend_r > f32(0.0) else f32(1.0)
+    z_target = z_goal + (z_cruise - z_goal) * s
+    return z_now + (z_target - z_now) * min(t / z_ramp_s, f32(1.0))
+
+
+@jit
+def altitude_cost(pz, z_ref, w_z):
+    dz = pz - z_ref
+    return w_z * dz * dz
+
+
+@jit
+def goal_speed(vx, vy, vz, gx, gy, gz, dist):
+    """v . g / |g|, g = goal - p: the speed towards the goal (eq. 10)."""
+    return (vx * gx + vy * gy + vz * gz) / max(dist, f32(1e-6))
+
+
+@jit
+def soft_margin(gap, w_soft, eps_loose):
+    """Eq. 10's w_soft (eps_loose - gap)_+^2."""
+    short = positive(eps_loose - gap)
+    return w_soft * short * short
+
+
+@jit
+def guide_cost(
+    k, h, pz, d, gap, e_lat, progress, v_long, speed, vel, to_goal, dist_h, dist, t, z_now, coef, per_step, const
+):
+    """J_guide of mode row k at step h, lifted by its offset (costs.guide_cost + costs.guide_offset):
+    the weighted sum of the terms above with the row's coefficients (tables.py; read in place: a row
+    view would count references). vel and to_goal are
+    (vx, vy, vz) and g = goal - p. A term whose weight is zero for the row is skipped (the branch is
+    the same for every sample of the row)."""
+    J = per_step[k, T.OFFSET, h] + per_step[k, T.W_VLONG, h] * v_long + per_step[k, T.W_SPEED_GUIDE, h] * speed
+    if coef[k, T.W_AXIS] != 0:
+        J += coef[k, T.W_AXIS] * axis_deviation_sq(pz, e_lat, progress, const)
+    if coef[k, T.W_TRK] != 0 or coef[k, T.W_BARR] != 0:
+        J += hug_cost(e_lat, coef[k, T.W_TRK], coef[k, T.HUG_REF], coef[k, T.WRONG_WAY], coef[k, T.W_BARR])
+    if coef[k, T.W_CLR] != 0:
+        J += clearance_reward(d, coef[k, T.W_CLR], coef[k, T.D_MAX])
+    if coef[k, T.W_Z] != 0:
+        z_cruise, ramp, descend = coef[k, T.Z_CRUISE], coef[k, T.Z_RAMP_S], coef[k, T.DESCEND_R]
+        z_ref = high_fly_reference(z_now, z_cruise, const[T.C_GOAL_Z], dist_h, t, ramp, descend)
+        J += altitude_cost(pz, z_ref, coef[k, T.W_Z])
+    if coef[k, T.BETA] != 0:
+        J -= coef[k, T.BETA] * goal_speed(vel[0], vel[1], vel[2], to_goal[0], to_goal[1], to_goal[2], dist)
+    if coef[k, T.W_SOFT] != 0:
+        J += soft_margin(gap, coef[k, T.W_SOFT], coef[k, T.EPS_LOOSE])
+    return J
