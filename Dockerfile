@@ -13,7 +13,9 @@ COPY config ./config
 COPY scenes ./scenes
 COPY frontend ./frontend
 COPY shared ./shared
-RUN uv pip install --system --no-cache -e .
+# EXTRAS="[ray]" builds the image the compose `ray` profile runs (head, workers, campaign)
+ARG EXTRAS=""
+RUN uv pip install --system --no-cache -e ".${EXTRAS}"
 
 ENV MUJOCO_GL=egl \
     XDG_CACHE_HOME=/cache \

@@ -12,7 +12,7 @@ setup: $(VENV)/.installed
 $(VENV)/.installed: pyproject.toml
 	@$(PYTHON) -m uv --version >/dev/null 2>&1 || $(PYTHON) -m pip install -q uv
 	@[ -x $(BIN)/python ] || $(UV) venv -q $(VENV) -p $(PYTHON)
-	$(UV) pip install -q -p $(BIN)/python -e '.[test]'
+	$(UV) pip install -q -p $(BIN)/python -e '.[test,ray]'
 	@touch $@
 
 test: setup

@@ -244,9 +244,27 @@ def cmd_eval(args) -> int:
         modes = [resolve_mode(m).key for m in args.modes.split(",")] if args.modes else None
     except ValueError as e:
         raise UsageError(str(e)) from None
-    res = run_eval(
-        settings, scene, args.suite, args.trials, args.workers, Path(args.out), progress=not args.json, modes=modes
-    )
+    if args.address and args.executor != "ray":
+        raise UsageError("--address goes with --executor ray")
+    from .eval.trials import FlightsFailed
+
+    try:
+        res = run_eval(
+            settings,
+            scene,
+            args.suite,
+            args.trials,
+            args.workers,
+            Path(args.out),
+            progress=not args.json,
+            modes=modes,
+            executor=args.executor,
+            address=args.address,
+        )
+    except FlightsFailed as e:
+        print(f"vlmppi eval: {e}; the finished flights are kept in {Path(args.out) / 'flights'}", file=sys.stderr)
+        print("vlmppi eval: run the same command again to fly only the missing ones", file=sys.stderr)
+        return 1
     summary = {
         "out": str(Path(args.out).resolve()),
         "wall_s": res["wall_s"],
@@ -389,6 +407,13 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--selector", choices=["offline", "openai", "gemini"])
     e.add_argument("--json", action="store_true")
     e.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
+    e.add_argument(
+        "--executor",
+        choices=["local", "ray"],
+        default="local",
+        help="local: --workers processes here; ray: one task per flight on Ray (pip install '.[ray]')",
+    )
+    e.add_argument("--address", help="with --executor ray: join the cluster at this address (default: a local Ray)")
     e.set_defaults(fn=cmd_eval)
 
     sc = sub.add_parser("schema", help="the JSON schema of the API messages (shared/api.schema.json)")

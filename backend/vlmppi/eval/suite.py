@@ -9,6 +9,7 @@ from pathlib import Path
 from ..config import Settings
 from ..world.scene import Scene
 from . import figures
+from .executors import Campaign, progress_printer, run_flights
 from .report import (
     LANGUAGE_COLUMNS,
     MODES_COLUMNS,
@@ -19,7 +20,7 @@ from .report import (
     write_csv,
     write_tracks,
 )
-from .trials import run_trials
+from .trials import FlightsFailed, trial_specs
 
 
 def run_eval(
@@ -31,7 +32,12 @@ def run_eval(
     out: Path,
     progress: bool = True,
     modes: list[str] | None = None,
+    executor: str = "local",
+    address: str | None = None,
 ) -> dict:
+    """The suites' flights go to ``executor`` (local processes or Ray); the campaign folder
+    ``out/flights`` keeps every finished flight, so the same command run again flies only the
+    missing ones (FlightsFailed when some failed: the rest are kept)."""
     from ..runtime.flight import world_for
 
     out = Path(out)
@@ -42,8 +48,14 @@ def run_eval(
     t0 = time.monotonic()
     result = {"scene": scene.name, "trials": trials, "suites": {}}
     sections = []
+    campaign = Campaign(out)
     for s in suites:
-        ts = run_trials(settings, scene, s, trials, workers, progress, modes)
+        specs = trial_specs(settings, scene, s, trials, modes)
+        tick = progress_printer(s, len(specs), progress)
+        run = run_flights(specs, executor=executor, workers=workers, address=address, campaign=campaign, progress=tick)
+        if run.failures:
+            raise FlightsFailed(run.failures, run.trials)
+        ts = run.trials
         write_tracks(ts, out / "tracks")
         if s == "modes":
             rows = modes_table(ts, scene, esdf, r)
@@ -64,6 +76,8 @@ def run_eval(
             "flights": len(ts),
             "reached": sum(x.summary["reached_goal"] for x in ts),
             "collisions": sum(x.summary["collided"] for x in ts),
+            "flown": run.flown,  # flown by this run; the rest came from the campaign folder
+            "reused": run.reused,
         }
         sections.append((s, title, md))
     result["wall_s"] = round(time.monotonic() - t0, 1)

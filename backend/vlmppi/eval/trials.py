@@ -1,4 +1,5 @@
-"""Trials for the evaluation suites: flights spread over worker processes, fixed seeds, raw tracks kept.
+"""Trials for the evaluation suites: fixed seeds, raw tracks kept; flown by eval/executors.py (this
+process, worker processes, or Ray).
 
 A trial is (suite, mode, trial number): the seed is the trial number, the instruction of a language
 trial is fixed by (mode, trial number), so the same command gives the same numbers.
@@ -7,16 +8,14 @@ trial is fixed by (mode, trial number), so the same command gives the same numbe
 from __future__ import annotations
 
 import logging
-import sys
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
 from pathlib import Path
-
-import numpy as np
 
 from ..config import Settings
 from ..modes import MODES
 from ..world.scene import Scene
+from .executors import Campaign, FlightFailure, FlightSpec, Trial, progress_printer, run_flights
+
+__all__ = ["LANGUAGE_INSTRUCTIONS", "Trial", "run_trials", "trial_specs", "FlightsFailed"]
 
 log = logging.getLogger(__name__)
 
@@ -61,46 +60,6 @@ LANGUAGE_INSTRUCTIONS: dict[str, list[str]] = {
 }
 
 
-@dataclass
-class Trial:
-    suite: str  # "modes" | "language"
-    mode: str  # the mode flown (modes) or intended (language)
-    trial: int
-    instruction: str | None
-    summary: dict
-    track: np.ndarray  # (M, 8): t, x, y, z, vx, vy, vz, yaw
-    track_modes: list[str]  # the mode flown at each track sample
-    decisions: list[dict]
-
-
-def _run(job) -> Trial:
-    suite, settings_json, scene, mode, trial, instruction, threads, record = job
-    if threads:
-        import torch
-
-        torch.set_num_threads(threads)
-    from ..runtime.flight import fly_language, fly_mode, track_arrays
-
-    settings = Settings.model_validate_json(settings_json)
-    index = [m.key for m in MODES].index(mode)
-    if suite == "modes":
-        f = fly_mode(settings, scene, index, seed=trial, record=record)
-    else:
-        f = fly_language(settings, scene, [(0.0, instruction)], seed=trial, record=record)
-    t, p, v, yaw = track_arrays(f.result)
-    track = np.column_stack([t, p, v, yaw])
-    return Trial(
-        suite=suite,
-        mode=mode,
-        trial=trial,
-        instruction=instruction,
-        summary=f.summary,
-        track=track,
-        track_modes=[MODES[s.mode].key for s in f.result.track],
-        decisions=f.result.decisions,
-    )
-
-
 def _record_folder(settings: Settings, scene: Scene, suite: str) -> Path | None:
     """One run folder for a suite's flights (runs/<time>-<scene>-<suite>/), or None: recording off, or the
     folder cannot be made (one warning; the trials fly)."""
@@ -117,6 +76,30 @@ def _record_folder(settings: Settings, scene: Scene, suite: str) -> Path | None:
     return folder
 
 
+def trial_specs(settings: Settings, scene: Scene, suite: str, trials: int, modes: list[str] | None = None):
+    """The flights of one suite on one scene: each mode x seeds 0..trials-1 (language: with the mode's
+    instructions, cycling)."""
+    modes = modes or [m.key for m in MODES]
+    folder = _record_folder(settings, scene, suite)
+    settings_json = settings.model_dump_json()
+    specs = []
+    for mode in modes:
+        for i in range(trials):
+            instr = LANGUAGE_INSTRUCTIONS[mode][i % len(LANGUAGE_INSTRUCTIONS[mode])] if suite == "language" else None
+            record = False if folder is None else folder / f"{suite}-{mode}-{i}.mcap"
+            specs.append(FlightSpec(suite, scene, mode, i, instr, settings_json, record))
+    return specs
+
+
+class FlightsFailed(Exception):
+    """Some flights failed (each reported as it failed); the others finished (and are in the campaign)."""
+
+    def __init__(self, failures: list[FlightFailure], trials: list[Trial]):
+        self.failures, self.trials = failures, trials
+        listed = "; ".join(f"{f.spec_label}: {f.error}" for f in failures)
+        super().__init__(f"{len(failures)} flight(s) failed: {listed}")
+
+
 def run_trials(
     settings: Settings,
     scene: Scene,
@@ -125,34 +108,17 @@ def run_trials(
     workers: int = 1,
     progress: bool = True,
     modes: list[str] | None = None,
+    executor: str = "local",
+    address: str | None = None,
+    campaign: Campaign | None = None,
 ) -> list[Trial]:
+    """Fly a suite's trials; FlightsFailed after the rest have flown when any failed."""
     from ..runtime.flight import world_for
 
     world_for(scene, settings)  # build and cache the ESDF once, before the workers start
-    modes = modes or [m.key for m in MODES]
-    folder = _record_folder(settings, scene, suite)
-    jobs = []
-    for mode in modes:
-        for i in range(trials):
-            instr = LANGUAGE_INSTRUCTIONS[mode][i % len(LANGUAGE_INSTRUCTIONS[mode])] if suite == "language" else None
-            record = False if folder is None else folder / f"{suite}-{mode}-{i}.mcap"
-            jobs.append((suite, settings.model_dump_json(), scene, mode, i, instr, 1 if workers > 1 else 0, record))
-    out: list[Trial] = []
-
-    def tick(done):
-        if progress:
-            bar = "#" * int(30 * done / len(jobs))
-            end = "\n" if done == len(jobs) else ""
-            print(f"\r{suite:9s} [{bar:<30s}] {done}/{len(jobs)} flights", end=end, file=sys.stderr, flush=True)
-
-    tick(0)
-    if workers > 1:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
-            for r in ex.map(_run, jobs):
-                out.append(r)
-                tick(len(out))
-    else:
-        for j in jobs:
-            out.append(_run(j))
-            tick(len(out))
-    return out
+    specs = trial_specs(settings, scene, suite, trials, modes)
+    tick = progress_printer(suite, len(specs), progress)
+    run = run_flights(specs, executor=executor, workers=workers, address=address, campaign=campaign, progress=tick)
+    if run.failures:
+        raise FlightsFailed(run.failures, run.trials)
+    return run.trials
