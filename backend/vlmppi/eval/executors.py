@@ -241,6 +241,26 @@ def _ray_task(spec: FlightSpec, scene, esdf, settings_json: str):
     return _fly_or_fail(spec, esdf, threads=1)
 
 
+def _start_ray(ray, address: str | None, attempts: int = 3) -> None:
+    """ray.init, tried again when a local node does not register in time: Ray gives its raylet a fixed
+    30 s, which a machine busy with other work can exceed."""
+    for attempt in range(attempts):
+        try:
+            ray.init(
+                address=address,
+                num_cpus=None if address else (os.cpu_count() or 1),
+                include_dashboard=False,
+                log_to_driver=False,
+                runtime_env={"env_vars": ONE_THREAD},
+            )
+            return
+        except Exception as e:
+            if "timed out during startup" not in str(e) or attempt == attempts - 1:
+                raise
+            log.warning("Ray did not start in time (attempt %d of %d); trying again", attempt + 1, attempts)
+            ray.shutdown()
+
+
 def _run_ray(specs: list[FlightSpec], todo: list[int], address: str | None, finished) -> None:
     try:
         import ray
@@ -250,13 +270,7 @@ def _run_ray(specs: list[FlightSpec], todo: list[int], address: str | None, fini
 
     started_here = not ray.is_initialized()
     if started_here:
-        ray.init(
-            address=address,
-            num_cpus=None if address else (os.cpu_count() or 1),
-            include_dashboard=False,
-            log_to_driver=False,
-            runtime_env={"env_vars": ONE_THREAD},
-        )
+        _start_ray(ray, address)
     try:
         task = ray.remote(num_cpus=1)(_ray_task)
         shipped: dict = {}  # per scene and settings: (scene_ref, esdf_ref, settings_ref), put once

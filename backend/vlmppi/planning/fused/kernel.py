@@ -1,14 +1,17 @@
 """The fused planner step: one compiled kernel per stage over all K x N samples.
 
-Stage 1 (``score``): per mode row and sample, step through the horizon: clip the sampled controls,
-roll the dynamics forward (the exact constant-acceleration step of dynamics.rollout), look up the
-ESDF, and add every cost term of terms.py into each sample's S. Stage 2 (``update``): Boltzmann
+Stage 1 (``score``): per mode row, through the horizon: clip the sampled controls, roll the dynamics
+forward (the exact constant-acceleration step of dynamics.rollout), look up the ESDF, and add every
+cost term of terms.py into each sample's S. Stage 2 (``update``): Boltzmann
 weights (eq. 4) and the weighted update of the nominal sequence (eq. 3). Stage 3 (``optimal``): each
 mode's updated mean rolled out in float64 and checked against the ESDF, as MppiEnsemble._optimal.
 
-Layout as the reference's: eps and u are (4, K, N, H). Stage 1 runs one sample at a time through
-the horizon with its state in registers (a loop over samples with the state in arrays does not
-vectorise: LLVM will not vectorise the ESDF's gathers, and the arrays' aliasing checks are too many).
+Layout: samples last, eps is (4, K, H, N). Stage 1 steps through the horizon and at each step runs
+a few loops over the samples (state in arrays of N): the rollout step, the ESDF lookups (its own
+loop: LLVM does not vectorise gathers), the cost terms; the first and last vectorise (AVX2/AVX-512),
+which makes this ~2.5x faster than one sample at a time with its state in registers (measured here,
+benchmarks/kernel_compare.py). Constants enter the loops as tuples (terms.const_tuple). The
+clipped samples are not stored: the update draws them again from eps.
 """
 
 from __future__ import annotations
@@ -26,73 +29,114 @@ _opts = dict(cache=True, error_model="numpy", fastmath=True)
 
 
 @numba.njit(**_opts)
-def score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, cells, frame, d0, z_now, u_out, S_out):
-    """Stage 1 for mode row k: S_out[k, n] = the horizon's sum of J for sample n; the clipped controls
-    go to u_out[:, k, n, :]. One sample at a time, its state in registers through the horizon."""
-    N, H = eps.shape[2], eps.shape[3]
-    dt = const[T.C_DT]
-    half_dt2 = f32(0.5) * dt * dt
-    radius, guide_w, w_terminal = const[T.C_RADIUS], const[T.C_GUIDE_W], const[T.C_W_TERMINAL]
-    v_max, w_margin = coef[k, T.V_MAX], coef[k, T.W_MARGIN]
-    for n in range(N):
-        px, py, pz, vx, vy, vz, yaw = x0[0], x0[1], x0[2], x0[3], x0[4], x0[5], x0[6]
-        d_prev, crashed, S = d0, f32(0.0), f32(0.0)
-        for h in range(H):
-            # eq. 11: u ~ N(U + gamma^t mu_bias, Sigma), clipped to the limits; sample 0 is the mean
-            noisy = f32(n > 0)
-            ax = min(max(mean[0, k, h] + noisy * sigma[0] * eps[0, k, n, h], -u_hi[0]), u_hi[0])
-            ay = min(max(mean[1, k, h] + noisy * sigma[1] * eps[1, k, n, h], -u_hi[1]), u_hi[1])
-            az = min(max(mean[2, k, h] + noisy * sigma[2] * eps[2, k, n, h], -u_hi[2]), u_hi[2])
-            ar = min(max(mean[3, k, h] + noisy * sigma[3] * eps[3, k, n, h], -u_hi[3]), u_hi[3])
-            u_out[0, k, n, h], u_out[1, k, n, h], u_out[2, k, n, h], u_out[3, k, n, h] = ax, ay, az, ar
-            # the exact step under constant acceleration: dp = dt v + dt^2/2 a, then v += dt a
-            dpx = dt * vx + half_dt2 * ax
-            dpy = dt * vy + half_dt2 * ay
-            dpz = dt * vz + half_dt2 * az
-            px, py, pz = px + dpx, py + dpy, pz + dpz
-            vx, vy, vz = vx + dt * ax, vy + dt * ay, vz + dt * az
-            yaw = yaw + dt * ar
-            d = terms.esdf_distance(px, py, pz, cells, frame)
-            gap = d - radius
-            e_lat, progress, v_long, gx, gy, gz, dist_h, dist = terms.guide_frame(px, py, pz, vx, vy, vz, const)
-            speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-            phi = terms.fade(dist_h, const)
-            step_len = math.sqrt(dpx * dpx + dpy * dpy + dpz * dpz)
-            # once crashed, crashed to the end of the horizon
-            crashed = max(crashed, f32(terms.contact(d_prev, d, step_len, radius)))
-            d_prev = d
-            J = terms.nav_cost(dist, speed, v_max, yaw, phi, const)
-            if h == H - 1:
-                J += w_terminal * dist
-            J += terms.collision_cost(crashed, gap, w_margin, const)
-            J += terms.control_cost(ax, ay, az, ar, const)
-            guide = terms.guide_cost(
-                k, h, pz, d, gap, e_lat, progress, v_long, speed, (vx, vy, vz), (gx, gy, gz), dist_h, dist,
-                f32(h + 1) * dt, z_now, coef, per_step, const,
-            )  # fmt: skip
-            S += J + guide_w * phi * guide
-        S_out[k, n] = S
+def sample_controls(e0, e1, e2, e3, m, sigma, u_hi, n):
+    """Eq. 11: u ~ N(U + gamma^t mu_bias, Sigma) from the standard normals e, clipped to the limits;
+    sample 0 is the mean itself. m is the mode's mean at this step (4 values)."""
+    noisy = f32(n > 0)
+    ax = min(max(m[0] + noisy * sigma[0] * e0, -u_hi[0]), u_hi[0])
+    ay = min(max(m[1] + noisy * sigma[1] * e1, -u_hi[1]), u_hi[1])
+    az = min(max(m[2] + noisy * sigma[2] * e2, -u_hi[2]), u_hi[2])
+    ar = min(max(m[3] + noisy * sigma[3] * e3, -u_hi[3]), u_hi[3])
+    return ax, ay, az, ar
 
 
 @numba.njit(**_opts)
-def score(x0, mean, eps, sigma, u_hi, coef, per_step, const, cells, frame, d0, z_now, u_out, S_out):
+def _rollout_step(px, py, pz, vx, vy, vz, yaw, step_len, e0, e1, e2, e3, m, sigma, u_hi, dt):
+    """One step of every sample: the exact step under constant acceleration (dp = dt v + dt^2/2 a,
+    then v += dt a), as dynamics.rollout."""
+    half_dt2 = f32(0.5) * dt * dt
+    for n in range(px.shape[0]):
+        ax, ay, az, ar = sample_controls(e0[n], e1[n], e2[n], e3[n], m, sigma, u_hi, n)
+        dpx = dt * vx[n] + half_dt2 * ax
+        dpy = dt * vy[n] + half_dt2 * ay
+        dpz = dt * vz[n] + half_dt2 * az
+        px[n] += dpx
+        py[n] += dpy
+        pz[n] += dpz
+        vx[n] += dt * ax
+        vy[n] += dt * ay
+        vz[n] += dt * az
+        yaw[n] += dt * ar
+        step_len[n] = math.sqrt(dpx * dpx + dpy * dpy + dpz * dpz)
+
+
+@numba.njit(**_opts)
+def _esdf_step(px, py, pz, grid, frame, d):
+    """The ESDF at every sample's position (its own loop: LLVM does not vectorise the gathers, and
+    they would keep the rest scalar)."""
+    for n in range(px.shape[0]):
+        d[n] = terms.esdf_distance(px[n], py[n], pz[n], grid, frame)
+
+
+@numba.njit(**_opts)
+def _cost_step(px, py, pz, vx, vy, vz, yaw, step_len, d, d_prev, crashed, S, e0, e1, e2, e3, m, sigma, u_hi, cf, step_w,
+               t, terminal, z_now, cst):  # fmt: skip
+    """Every cost term of every sample at one step, added into S (J_nav + J_coll + control effort +
+    lambda phi J_guide); the contact flag carried in ``crashed``."""
+    radius, guide_w, v_max, w_margin = cst[T.C_RADIUS], cst[T.C_GUIDE_W], cf[T.V_MAX], cf[T.W_MARGIN]
+    for n in range(px.shape[0]):
+        ax, ay, az, ar = sample_controls(e0[n], e1[n], e2[n], e3[n], m, sigma, u_hi, n)
+        x, y, z, wx, wy, wz, dd = px[n], py[n], pz[n], vx[n], vy[n], vz[n], d[n]
+        gap = dd - radius
+        e_lat, progress, v_long, gx, gy, gz, dist_h, dist = terms.guide_frame(x, y, z, wx, wy, wz, cst)
+        speed = math.sqrt(wx * wx + wy * wy + wz * wz)
+        phi = terms.fade(dist_h, cst)
+        c = max(crashed[n], f32(terms.contact(d_prev[n], dd, step_len[n], radius)))  # crashed to the end
+        crashed[n], d_prev[n] = c, dd
+        J = terms.nav_cost(dist, speed, v_max, yaw[n], phi, cst) + terminal * dist
+        J += terms.collision_cost(c, gap, w_margin, cst)
+        J += terms.control_cost(ax, ay, az, ar, cst)
+        g = terms.guide_cost(
+            step_w, z, dd, gap, e_lat, progress, v_long, speed, (wx, wy, wz), (gx, gy, gz), dist_h, dist, t, z_now, cf,
+            cst,
+        )  # fmt: skip
+        S[n] += J + guide_w * phi * g
+
+
+@numba.njit(**_opts)
+def score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out):
+    """Stage 1 for mode row k: S_out[k, n] = the horizon's sum of J for sample n. Step by step, each a
+    few loops over the N samples (their state in arrays of N), each loop vectorised."""
+    H, N = eps.shape[2], eps.shape[3]
+    cst = terms.const_tuple(const)
+    cf = terms.coef_row(coef, k)
+    dt = cst[T.C_DT]
+    px, py, pz = np.full(N, x0[0]), np.full(N, x0[1]), np.full(N, x0[2])
+    vx, vy, vz = np.full(N, x0[3]), np.full(N, x0[4]), np.full(N, x0[5])
+    yaw, d_prev = np.full(N, x0[6]), np.full(N, d0)
+    step_len, d = np.empty(N, f32), np.empty(N, f32)
+    crashed, S = np.zeros(N, f32), np.zeros(N, f32)
+    for h in range(H):
+        m = (mean[0, k, h], mean[1, k, h], mean[2, k, h], mean[3, k, h])
+        e0, e1, e2, e3 = eps[0, k, h], eps[1, k, h], eps[2, k, h], eps[3, k, h]
+        _rollout_step(px, py, pz, vx, vy, vz, yaw, step_len, e0, e1, e2, e3, m, sigma, u_hi, dt)
+        _esdf_step(px, py, pz, grid, frame, d)
+        step_w = (per_step[k, 0, h], per_step[k, 1, h], per_step[k, 2, h])
+        terminal = cst[T.C_W_TERMINAL] if h == H - 1 else f32(0.0)
+        _cost_step(px, py, pz, vx, vy, vz, yaw, step_len, d, d_prev, crashed, S, e0, e1, e2, e3, m, sigma, u_hi, cf,
+                   step_w, f32(h + 1) * dt, terminal, z_now, cst)  # fmt: skip
+    S_out[k, :] = S
+
+
+@numba.njit(**_opts)
+def score(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out):
     for k in range(eps.shape[1]):
-        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, cells, frame, d0, z_now, u_out, S_out)
+        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out)
 
 
 @numba.njit(parallel=True, **_opts)
-def score_parallel(x0, mean, eps, sigma, u_hi, coef, per_step, const, cells, frame, d0, z_now, u_out, S_out):
+def score_parallel(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out):
     """``score`` with the mode rows spread over numba's threads (planning.threads > 1)."""
     for k in numba.prange(eps.shape[1]):
-        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, cells, frame, d0, z_now, u_out, S_out)
+        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out)
 
 
 @numba.njit(**_opts)
-def update(U, mean, u, S, inv_temperature, step_size, w, acc):
-    """Eq. 4 and 3 per mode: w_n = exp(-(S_n - min S) / lambda) / sum, U += eta (sum_n w_n u_n - mean)
-    (on the clipped samples, as the reference). ``w`` (K, N) receives the normalised weights, ``acc``
-    (4, H) is scratch."""
-    K, N, H = u.shape[1], u.shape[2], u.shape[3]
+def update(U, mean, eps, S, sigma, u_hi, inv_temperature, step_size, w):
+    """Eq. 4 and 3 per mode: w_n = exp(-(S_n - min S) / lambda) / sum, U += eta (sum_n w_n u_n - mean),
+    on the clipped samples u_n (drawn again from eps, as stage 1 drew them). ``w`` (K, N) receives
+    the normalised weights."""
+    K, H, N = eps.shape[1], eps.shape[2], eps.shape[3]
     for k in range(K):
         s_min = S[k, 0]
         for n in range(N):
@@ -103,16 +147,23 @@ def update(U, mean, u, S, inv_temperature, step_size, w, acc):
             w[k, n] = e
             z += e
         inv_z = f32(1.0 / z)
-        acc[:] = 0.0
         for n in range(N):
-            wn = w[k, n] * inv_z
-            w[k, n] = wn
-            for c in range(4):
-                for h in range(H):
-                    acc[c, h] += wn * u[c, k, n, h]
-        for c in range(4):
-            for h in range(H):
-                U[c, k, h] += step_size * (acc[c, h] - mean[c, k, h])
+            w[k, n] *= inv_z
+        wk = w[k]
+        for h in range(H):
+            m = (mean[0, k, h], mean[1, k, h], mean[2, k, h], mean[3, k, h])
+            e0, e1, e2, e3 = eps[0, k, h], eps[1, k, h], eps[2, k, h], eps[3, k, h]
+            a0 = a1 = a2 = a3 = f32(0.0)
+            for n in range(N):
+                ax, ay, az, ar = sample_controls(e0[n], e1[n], e2[n], e3[n], m, sigma, u_hi, n)
+                a0 += wk[n] * ax
+                a1 += wk[n] * ay
+                a2 += wk[n] * az
+                a3 += wk[n] * ar
+            U[0, k, h] += step_size * (a0 - m[0])
+            U[1, k, h] += step_size * (a1 - m[1])
+            U[2, k, h] += step_size * (a2 - m[2])
+            U[3, k, h] += step_size * (a3 - m[3])
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -195,9 +246,10 @@ def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, out
                 out[0, k, n, h] = terms.nav_cost(dist, speed, c[T.V_MAX], yaw[k, n, h], phi, const) + terminal
                 out[1, k, n, h] = terms.collision_cost(crashed, gap, c[T.W_MARGIN], const)
                 out[2, k, n, h] = terms.control_cost(u[0, k, n, h], u[1, k, n, h], u[2, k, n, h], u[3, k, n, h], const)
+                step_w = (per_step[k, 0, h], per_step[k, 1, h], per_step[k, 2, h])
                 out[3, k, n, h] = terms.guide_cost(
-                    k, h, z, dd, gap, e_lat, progress, v_long, speed, (wx, wy, wz), (gx, gy, gz), dist_h, dist, t,
-                    z_now, coef, per_step, const,
+                    step_w, z, dd, gap, e_lat, progress, v_long, speed, (wx, wy, wz), (gx, gy, gz), dist_h, dist, t,
+                    z_now, terms.coef_row(coef, k), const,
                 )  # fmt: skip
                 out[4, k, n, h] = terms.axis_deviation_sq(z, e_lat, progress, const)
                 out[5, k, n, h] = terms.hug_cost(e_lat, c[T.W_TRK], c[T.HUG_REF], c[T.WRONG_WAY], c[T.W_BARR])

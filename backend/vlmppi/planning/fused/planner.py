@@ -69,11 +69,9 @@ class FusedEnsemble:
         self._hi = np.asarray(esdf.shape - 1 - 1e-4, dtype=np.float64)
         self.U = np.zeros((4, K, H), dtype=f32)  # learned on top of the bias
         self._mean = np.empty((4, K, H), dtype=f32)
-        self._eps = np.empty((4, K, N, H), dtype=f32)
-        self._u = np.empty((4, K, N, H), dtype=f32)
+        self._eps = np.empty((4, K, H, N), dtype=f32)
         self._S = np.empty((K, N), dtype=f32)
         self._w = np.empty((K, N), dtype=f32)
-        self._acc = np.empty((4, H), dtype=f32)
         self._last_time: float | None = None
         self._shift_s: float | None = None
         self.refresh_mode_params()
@@ -129,16 +127,16 @@ class FusedEnsemble:
         self._last_time = None
 
     def draw_noise(self) -> np.ndarray:
-        """The next (4, K, N, H) standard normals of this planner's stream (sample 0 of each mode, its
+        """The next (4, K, H, N) standard normals of this planner's stream (sample 0 of each mode, its
         mean, ignores them)."""
         noise.fill_standard_normal(self._eps, np.uint64(noise.stream_key(self.seed, self._draws)))
         self._draws += 1
         return self._eps
 
     def step(self, state: np.ndarray, now_s: float | None = None, eps: np.ndarray | None = None) -> PlanResult:
-        """One MPPI iteration for every mode from ``state`` = [p, v, yaw] at time ``now_s``; ``eps``
-        (4, K, N, H) replaces the drawn noise (tests pin the step to the reference with it; its sample 0
-        is ignored, as the reference's)."""
+        """One MPPI iteration for every mode from ``state`` = [p, v, yaw] at time ``now_s``; ``eps`` in the
+        reference's layout (4, K, N, H) replaces the drawn noise (tests pin the step to the reference
+        with it; its sample 0 is ignored, as the reference's)."""
         t0 = time.perf_counter()
         if now_s is not None:
             if self._last_time is not None:
@@ -146,15 +144,16 @@ class FusedEnsemble:
             self._last_time = now_s
         x64 = np.asarray(state, dtype=np.float64)
         d0 = self.esdf.distance_at(x64[0:3])
-        eps = self.draw_noise() if eps is None else np.ascontiguousarray(eps, dtype=f32)
+        eps = self.draw_noise() if eps is None else np.ascontiguousarray(np.swapaxes(eps, 2, 3), dtype=f32)
         mean = np.add(self.U, self.bias, out=self._mean)
         S = self._S
         self._score(
             x64.astype(f32), mean, eps, self.sigma, self.u_hi, self.coef, self.per_step, self.const,
-            self._cells, self._frame, f32(d0), f32(x64[2]), self._u, S,
+            self._cells, self._frame, f32(d0), f32(x64[2]), S,
         )  # fmt: skip
         cost = S[:, 0].astype(np.float64)
-        kernel.update(self.U, mean, self._u, S, 1.0 / self.cfg.temperature, f32(self.cfg.step_size), self._w, self._acc)
+        inv_temperature, eta = f32(1.0 / self.cfg.temperature), f32(self.cfg.step_size)
+        kernel.update(self.U, mean, eps, S, self.sigma, self.u_hi, inv_temperature, eta, self._w)
         states = np.empty((self.K, self.H + 1, 7))
         min_gap = np.empty(self.K)
         feasible = np.empty(self.K, dtype=np.bool_)

@@ -6,7 +6,7 @@ in one place, the quantities every guide reads (e_lat, progress along the axis, 
 the goal, its horizontal and full length): to measure the guides against another frame (a mode's
 route, a cost-to-go field), change it there. tests/test_fused.py pins each term to costs.py.
 
-The kernel runs one sample at a time through the horizon; branches are on per-mode weights only.
+No function here branches per sample: the kernel's loops over samples vectorise.
 """
 
 from __future__ import annotations
@@ -171,27 +171,77 @@ def soft_margin(gap, w_soft, eps_loose):
 
 
 @jit
-def guide_cost(
-    k, h, pz, d, gap, e_lat, progress, v_long, speed, vel, to_goal, dist_h, dist, t, z_now, coef, per_step, const
-):
-    """J_guide of mode row k at step h, lifted by its offset (costs.guide_cost + costs.guide_offset):
-    the weighted sum of the terms above with the row's coefficients (tables.py; read in place: a row
-    view would count references). vel and to_goal are
-    (vx, vy, vz) and g = goal - p. A term whose weight is zero for the row is skipped (the branch is
-    the same for every sample of the row)."""
-    J = per_step[k, T.OFFSET, h] + per_step[k, T.W_VLONG, h] * v_long + per_step[k, T.W_SPEED_GUIDE, h] * speed
-    if coef[k, T.W_AXIS] != 0:
-        J += coef[k, T.W_AXIS] * axis_deviation_sq(pz, e_lat, progress, const)
-    if coef[k, T.W_TRK] != 0 or coef[k, T.W_BARR] != 0:
-        J += hug_cost(e_lat, coef[k, T.W_TRK], coef[k, T.HUG_REF], coef[k, T.WRONG_WAY], coef[k, T.W_BARR])
-    if coef[k, T.W_CLR] != 0:
-        J += clearance_reward(d, coef[k, T.W_CLR], coef[k, T.D_MAX])
-    if coef[k, T.W_Z] != 0:
-        z_cruise, ramp, descend = coef[k, T.Z_CRUISE], coef[k, T.Z_RAMP_S], coef[k, T.DESCEND_R]
-        z_ref = high_fly_reference(z_now, z_cruise, const[T.C_GOAL_Z], dist_h, t, ramp, descend)
-        J += altitude_cost(pz, z_ref, coef[k, T.W_Z])
-    if coef[k, T.BETA] != 0:
-        J -= coef[k, T.BETA] * goal_speed(vel[0], vel[1], vel[2], to_goal[0], to_goal[1], to_goal[2], dist)
-    if coef[k, T.W_SOFT] != 0:
-        J += soft_margin(gap, coef[k, T.W_SOFT], coef[k, T.EPS_LOOSE])
-    return J
+def const_tuple(c):
+    """The shared constants (tables.shared_constants) as a tuple: read in a loop, a tuple element is a
+    register, an array element a load LLVM cannot hoist past the loop's stores (it then keeps the loop
+    scalar)."""
+    return (
+        c[0],
+        c[1],
+        c[2],
+        c[3],
+        c[4],
+        c[5],
+        c[6],
+        c[7],
+        c[8],
+        c[9],
+        c[10],
+        c[11],
+        c[12],
+        c[13],
+        c[14],
+        c[15],
+        c[16],
+        c[17],
+        c[18],
+        c[19],
+        c[20],
+        c[21],
+        c[22],
+        c[23],
+        c[24],
+        c[25],
+        c[26],
+        c[27],
+    )
+
+
+@jit
+def coef_row(coef, k):
+    """Mode row k's coefficients (tables.N_COEF) as a tuple, for the same reason."""
+    return (
+        coef[k, 0],
+        coef[k, 1],
+        coef[k, 2],
+        coef[k, 3],
+        coef[k, 4],
+        coef[k, 5],
+        coef[k, 6],
+        coef[k, 7],
+        coef[k, 8],
+        coef[k, 9],
+        coef[k, 10],
+        coef[k, 11],
+        coef[k, 12],
+        coef[k, 13],
+        coef[k, 14],
+        coef[k, 15],
+    )
+
+
+@jit
+def guide_cost(step_w, pz, d, gap, e_lat, progress, v_long, speed, vel, to_goal, dist_h, dist, t, z_now, c, const):
+    """J_guide of one mode at one step, lifted by its offset (costs.guide_cost + costs.guide_offset): the
+    weighted sum of the terms above with the mode's coefficients ``c`` (coef_row) and its per-step
+    weights ``step_w`` = (w_vlong(t), w_speed(t), offset(t)). vel and to_goal are (vx, vy, vz) and
+    g = goal - p. Branch-free: a term whose weight is zero adds zero, and the loop over samples
+    vectorises."""
+    J = step_w[T.OFFSET] + step_w[T.W_VLONG] * v_long + step_w[T.W_SPEED_GUIDE] * speed
+    J += c[T.W_AXIS] * axis_deviation_sq(pz, e_lat, progress, const)
+    J += hug_cost(e_lat, c[T.W_TRK], c[T.HUG_REF], c[T.WRONG_WAY], c[T.W_BARR])
+    J += clearance_reward(d, c[T.W_CLR], c[T.D_MAX])
+    z_ref = high_fly_reference(z_now, c[T.Z_CRUISE], const[T.C_GOAL_Z], dist_h, t, c[T.Z_RAMP_S], c[T.DESCEND_R])
+    J += altitude_cost(pz, z_ref, c[T.W_Z])
+    J -= c[T.BETA] * goal_speed(vel[0], vel[1], vel[2], to_goal[0], to_goal[1], to_goal[2], dist)
+    return J + soft_margin(gap, c[T.W_SOFT], c[T.EPS_LOOSE])
