@@ -88,9 +88,9 @@ def wp_score(
     vz = x0[5]
     yaw = x0[6]
     d_prev = d0
-    crashed = 0.0
-    S = 0.0
-    noisy = 0.0
+    crashed = float(0.0)  # noqa: UP018  (warp: a variable a loop may change, not a constant)
+    S = float(0.0)  # noqa: UP018
+    noisy = float(0.0)  # noqa: UP018
     if n > 0:
         noisy = 1.0
     radius = c[8]
@@ -197,18 +197,16 @@ def main() -> None:
     for i in range(5):  # a warmed-up nominal, shared by all below
         fu.step(x, now_s=0.05 * i)
     ref.U = torch.from_numpy(fu.U.copy())
-    eps = fu.draw_noise().copy()
+    eps = fu.draw_noise().copy()  # (4, K, H, N), the fused layout
+    eps_ref = np.ascontiguousarray(eps.transpose(0, 1, 3, 2))  # (4, K, N, H), the reference's
     mean = (fu.U + fu.bias).astype(f32)
     d0, z_now = f32(esdf.distance_at(x[0:3])), f32(x[2])
     K, N, H = fu.K, fu.N, fu.H
     out: dict = {"shape": [K, N, H]}
 
     S_nb = np.empty((K, N), f32)
-    u = np.empty_like(eps)
-    nb_args = (
-        x.astype(f32), mean, eps, fu.sigma, fu.u_hi, fu.coef, fu.per_step, fu.const, fu._cells, fu._frame, d0, z_now, u,
-        S_nb,
-    )  # fmt: skip
+    nb_args = (x.astype(f32), mean, eps, fu.sigma, fu.u_hi, fu.coef, fu.per_step, fu.const, fu._cells, fu._frame)
+    nb_args = (*nb_args, d0, z_now, S_nb)
     out["numba_us"] = round(_median_us(lambda: kernel.score(*nb_args), args.iterations), 1)
 
     wp.init()
@@ -216,7 +214,7 @@ def main() -> None:
     wa = [
         wp.array(x.astype(f32), dtype=float, device=dev),
         wp.array(mean, dtype=float, device=dev),
-        wp.array(eps, dtype=float, device=dev),
+        wp.array(eps_ref, dtype=float, device=dev),
         wp.array(fu.sigma, dtype=float, device=dev),
         wp.array(fu.u_hi, dtype=float, device=dev),
         wp.array(fu.coef, dtype=float, device=dev),
@@ -242,7 +240,7 @@ def main() -> None:
 
     x0 = torch.as_tensor(x.astype(f32))
     ref._d0 = float(d0)
-    teps = torch.from_numpy(eps)
+    teps = torch.from_numpy(eps_ref)
     u_t = torch.minimum(torch.maximum(torch.from_numpy(mean)[:, :, None] + teps * ref.sigma, ref.u_lo), ref.u_hi)
     u_t[:, :, 0] = torch.minimum(torch.maximum(torch.from_numpy(mean), ref.u_lo[:, :, 0]), ref.u_hi[:, :, 0])
     with torch.inference_mode():

@@ -12,13 +12,15 @@ from there. ``address=None`` starts a local Ray with this machine's cores; other
 cluster at ``address`` (``ray start --head`` prints it; ``auto`` finds a local one).
 
 Campaign: with a folder, each finished flight is written there at once (``flights/<key>.pkl``, the
-key a hash of scene geometry, suite, mode, seed, instruction and settings) and a rerun of the same
+key a hash of scene geometry, suite, mode, seed, instruction, settings and the program's sources) and
+a rerun of the same
 campaign flies only the flights missing from it; failed flights are not stored, so a rerun retries
 them. The pickles are this program's own cache: delete the folder to fly everything again.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import logging
@@ -63,8 +65,9 @@ class FlightSpec:
     record: Path | bool = False
 
     def key(self) -> str:
-        """Same flight, same key: scene geometry and mission, suite, mode, seed, instruction, and the
-        settings that change a flight (not where records or caches go)."""
+        """Same flight, same key: scene geometry and mission, suite, mode, seed, instruction, the
+        settings that change a flight (not where records or caches go), and the program's code (a
+        changed planner makes other flights)."""
         from ..config import Settings
 
         s = Settings.model_validate_json(self.settings_json)
@@ -79,6 +82,7 @@ class FlightSpec:
                 self.trial,
                 self.instruction,
                 relevant,
+                code_fingerprint(),
             ],
             sort_keys=True,
         )
@@ -87,6 +91,17 @@ class FlightSpec:
     @property
     def label(self) -> str:
         return f"{self.scene.name}/{self.suite}/{self.mode}/seed {self.trial}"
+
+
+@functools.lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """A hash of the package's Python sources: campaign entries flown by other code are not reused."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        h.update(str(path.relative_to(root)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
 
 
 @dataclass
