@@ -13,9 +13,8 @@ cluster at ``address`` (``ray start --head`` prints it; ``auto`` finds a local o
 
 Campaign: with a folder, each finished flight is written there at once (``flights/<key>.pkl``, the
 key a hash of scene geometry, suite, mode, seed, instruction, settings and the program's sources) and
-a rerun of the same
-campaign flies only the flights missing from it; failed flights are not stored, so a rerun retries
-them. The pickles are this program's own cache: delete the folder to fly everything again.
+a rerun of the same campaign flies only the flights missing from it; failed flights are not stored,
+so a rerun retries them. The pickles are this program's own cache: delete the folder to fly everything again.
 """
 
 from __future__ import annotations

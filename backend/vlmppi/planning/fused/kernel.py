@@ -25,7 +25,7 @@ from . import tables as T
 from . import terms
 
 f32 = np.float32
-_opts = dict(cache=True, error_model="numpy", fastmath=True)
+_opts = dict(cache=True, error_model="numpy", fastmath=True, nogil=True)  # nogil: the console serves while it plans
 
 
 @numba.njit(**_opts)
@@ -183,7 +183,7 @@ def esdf_distance64(px, py, pz, grid, origin, inv_voxel, hi):
     return c0 * (1 - fz) + c1 * fz
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", nogil=True)
 def optimal(U, bias, u_hi, x0, dt, grid, origin, inv_voxel, hi, radius, d0, clearance, states, min_gap, feasible):
     """Stage 3: each mode's optimal trajectory (its clipped mean rolled out, float64) into states
     (K, H+1, 7), its smallest hull gap and its feasibility (MppiEnsemble._optimal)."""

@@ -91,7 +91,7 @@ def _sin_cos_half_turn(phi):
     return s, np.float32(1.0) + p2 * c
 
 
-@numba.njit(cache=True, fastmath=True, error_model="numpy")
+@numba.njit(cache=True, fastmath=True, error_model="numpy", nogil=True)
 def fill_standard_normal(out, key):
     """Fill the float32 array ``out`` (even size, any shape, C-contiguous) with N(0, 1) samples."""
     flat = out.reshape(-1)
