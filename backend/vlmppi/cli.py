@@ -45,8 +45,6 @@ def _apply_args(settings, args):
 
 
 def cmd_fly(args) -> int:
-    from .grounding.scheduler import InstructionError
-    from .grounding.selectors import SelectorError, make_selector
     from .modes import resolve_mode
     from .runtime.flight import fly_language, fly_mode, world_for, write_track_csv
 
@@ -63,6 +61,9 @@ def cmd_fly(args) -> int:
     if args.time_scale < 0:
         raise UsageError(f"--time-scale must be >= 0, got {args.time_scale}")
     if language:
+        from .grounding.scheduler import InstructionError
+        from .grounding.selectors import SelectorError, make_selector
+
         instructions = ([(0.0, args.prompt)] if args.prompt is not None else []) + [(float(t), x) for t, x in args.at]
         try:
             selector = make_selector(settings)

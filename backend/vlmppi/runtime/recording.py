@@ -25,8 +25,6 @@ from datetime import datetime
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import ConvexHull
-from scipy.spatial.transform import Rotation
 
 from .. import __version__
 from ..modes import MODES
@@ -246,6 +244,9 @@ class FlightRecorder:
         info = scene_info(scene, camera_cfg)
         info["t0_ns"] = self._t0_ns
         self._log("/scene/info", info, 0.0)
+        from scipy.spatial import ConvexHull  # here, not at import: a flight without a record needs no scipy
+        from scipy.spatial.transform import Rotation
+
         cubes, spheres, cylinders, triangles = [], [], [], []
         grey = fm.Color(r=0.69, g=0.65, b=0.59, a=1.0)
         for g in scene.geoms:
@@ -307,6 +308,8 @@ class FlightRecorder:
             ),
             0.0,
         )
+        from scipy.spatial.transform import Rotation
+
         from ..grounding.camera import rotation_camera_from_body
 
         cam = camera_cfg

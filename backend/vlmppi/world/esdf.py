@@ -14,8 +14,6 @@ from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
-from scipy import ndimage
-from scipy.spatial import ConvexHull
 
 from .scene import Scene, StaticGeom
 
@@ -155,6 +153,9 @@ class Esdf:
 
 def _mesh_sdf(g: StaticGeom, pts: np.ndarray, grid_shape: tuple, voxel: float) -> np.ndarray:
     verts_w = g.vertices @ g.mat.T + g.pos
+    from scipy import ndimage  # building only: a cached ESDF loads without scipy
+    from scipy.spatial import ConvexHull
+
     hull = ConvexHull(verts_w)
     normals, offsets = hull.equations[:, :3], hull.equations[:, 3]
     plane = (pts @ normals.T + offsets).max(axis=1)  # exact inside, a lower bound outside
