@@ -218,3 +218,17 @@ def test_backend_setting_chooses_the_planner(settings, apartment, apartment_esdf
     for backend, cls in (("fused", FusedEnsemble), ("torch", MppiEnsemble)):
         cfg = settings.planning.model_copy(update={"backend": backend})
         assert type(make_ensemble(cfg, settings.modes, apartment_esdf, m, r)) is cls
+
+
+def test_fused_step_on_two_threads_equals_one(settings, apartment, apartment_esdf):
+    """planning.threads > 1 spreads the mode rows over numba's threads; each row is computed as on one."""
+    m, r = apartment.mission, settings.vehicle.radius_m
+    x = np.concatenate([m.start, [0.2, 0.0, 0.0, 0.0]])
+    out = []
+    for threads in (1, 2):
+        cfg = settings.planning.model_copy(update={"threads": threads})
+        fu = FusedEnsemble(cfg, settings.modes, apartment_esdf, m, r, seed=2)
+        for i in range(3):
+            res = fu.step(x, now_s=0.05 * i)
+        out.append((res.states, fu.U.copy()))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])

@@ -71,11 +71,12 @@ def fly_mode(
 ) -> Flight:
     """time_scale > 0 paces the flight to that multiple of real time (WallClock); 0 flies as fast as it can."""
     esdf = esdf or world_for(scene, settings)
+    r = settings.vehicle.radius_m
+    # the planner first: its kernels load before the record opens, so the record's clock starts with the flight
+    planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
     recorder = recorder_for(settings, scene, record, {"mode": MODES[mode].key, "seed": seed})
     yaw0 = heading_to_goal(scene.mission)
     vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
-    r = settings.vehicle.radius_m
-    planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
     loop = MissionLoop(
         settings=settings,
         scene=scene,
@@ -113,14 +114,14 @@ def fly_language(
         check_instruction(text, settings.grounding.instruction_max_chars)
     esdf = esdf or world_for(scene, settings)
     selector = selector or make_selector(settings)
+    r = settings.vehicle.radius_m
+    planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
+    query_planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
     recorder = recorder_for(
         settings, scene, record, {"selector": selector.name, "seed": seed, "instructions": json.dumps(instructions)}
     )
     yaw0 = heading_to_goal(scene.mission)
     vehicle = MujocoVehicle(scene, settings, yaw=yaw0)
-    r = settings.vehicle.radius_m
-    planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
-    query_planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
     grounding = GroundingScheduler(
         settings.grounding,
         selector,

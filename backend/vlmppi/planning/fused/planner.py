@@ -75,6 +75,14 @@ class FusedEnsemble:
         self._last_time: float | None = None
         self._shift_s: float | None = None
         self.refresh_mode_params()
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """One step from the start, undone: the kernels load (or compile) now, not in the first step of
+        the flight. The noise stream and the nominal are as if it never ran."""
+        self.step(np.concatenate([np.asarray(self.mission.start, dtype=np.float64), np.zeros(4)]))
+        self.reset()
+        self._draws = 0
 
     # --- parameters --------------------------------------------------------------------------------
 
