@@ -39,11 +39,10 @@ def _env() -> dict:
 
 
 def _run_together(n: int, args, tmp: Path) -> list[float]:
+    # a new output folder for every run: a reused one would hand back its finished flights (the campaign)
+    outs = [Path(tempfile.mkdtemp(dir=tmp)) for _ in range(n)]
     t0 = time.perf_counter()
-    procs = [
-        subprocess.Popen(_cmd(tmp / f"run-{n}-{i}", args), env=_env(), cwd=ROOT, stdout=subprocess.PIPE, text=True)
-        for i in range(n)
-    ]
+    procs = [subprocess.Popen(_cmd(out, args), env=_env(), cwd=ROOT, stdout=subprocess.DEVNULL) for out in outs]
     walls = [0.0] * n
     pending = set(range(n))
     while pending:
