@@ -11,7 +11,7 @@ import logging
 from pathlib import Path
 
 from ..config import Settings
-from ..modes import MODES
+from ..modes import BY_KEY, MODES
 from ..world.scene import Scene
 from .executors import Campaign, FlightFailure, FlightSpec, Trial, progress_printer, run_flights
 
@@ -19,7 +19,8 @@ __all__ = ["LANGUAGE_INSTRUCTIONS", "Trial", "run_trials", "trial_specs", "Fligh
 
 log = logging.getLogger(__name__)
 
-# natural instructions per mode in the spirit of the paper's Table II; trial i uses the i-th (cycling)
+# natural instructions per mode in the spirit of the paper's Table II; trial i uses the i-th (cycling). A
+# plug-in mode brings its own (``Mode.instructions``). None of them is among the offline selector's phrases.
 LANGUAGE_INSTRUCTIONS: dict[str, list[str]] = {
     "shortest": [
         "fly to the goal efficiently",
@@ -76,16 +77,27 @@ def _record_folder(settings: Settings, scene: Scene, suite: str) -> Path | None:
     return folder
 
 
+def instructions_for(key: str) -> list[str]:
+    """The language suite's instructions for mode ``key``: the evaluation's own for the paper's modes."""
+    return list(LANGUAGE_INSTRUCTIONS.get(key) or BY_KEY[key].instructions)
+
+
 def trial_specs(settings: Settings, scene: Scene, suite: str, trials: int, modes: list[str] | None = None):
     """The flights of one suite on one scene: each mode x seeds 0..trials-1 (language: with the mode's
     instructions, cycling)."""
     modes = modes or [m.key for m in MODES]
+    if suite == "language":
+        missing = [k for k in modes if not instructions_for(k)]
+        if missing:
+            log.warning("no language instructions for %s (Mode.instructions): left out of the language suite", missing)
+        modes = [k for k in modes if instructions_for(k)]
     folder = _record_folder(settings, scene, suite)
     settings_json = settings.model_dump_json()
     specs = []
     for mode in modes:
         for i in range(trials):
-            instr = LANGUAGE_INSTRUCTIONS[mode][i % len(LANGUAGE_INSTRUCTIONS[mode])] if suite == "language" else None
+            texts = instructions_for(mode)
+            instr = texts[i % len(texts)] if suite == "language" else None
             record = False if folder is None else folder / f"{suite}-{mode}-{i}.mcap"
             specs.append(FlightSpec(suite, scene, mode, i, instr, settings_json, record))
     return specs

@@ -1,4 +1,4 @@
-"""The 3D view in viser: the scene's obstacles, the drone, the six candidates in their colours (the
+"""The 3D view in viser: the scene's obstacles, the drone, every mode's candidate in its colour (the
 flown one thicker), the flown trail, start and goal, and the FPV frustum. It reads the service's
 telemetry only; it never touches the loop."""
 
@@ -8,51 +8,48 @@ import logging
 import threading
 import time
 
-import mujoco
 import numpy as np
-from scipy.spatial import ConvexHull
 
 from ..grounding.overlay import hex_rgb
+from ..world.geometry import drawable, quat_wxyz, yaw_matrix
 from ..world.scene import Scene
 
 log = logging.getLogger(__name__)
 
 
-def _wxyz(mat: np.ndarray) -> tuple[float, float, float, float]:
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, np.ascontiguousarray(mat).reshape(-1))
-    return tuple(float(x) for x in q)
-
-
 def add_scene(server, scene: Scene, root: str = "/scene") -> None:
-    """Each static geom as the closest viser primitive (boxes, spheres, cylinders; hulls for meshes)."""
+    """Each static geom as the closest viser primitive (boxes, spheres, cylinders; hulls for meshes); a world
+    that is a scan (--map, no MJCF) as its points."""
     api = server.scene
+    if not scene.geoms and scene.extent is not None and scene.path.is_file():
+        from ..world.scan import MapError, load_scan_points
+
+        try:
+            pts = load_scan_points(scene.path)
+        except MapError as e:
+            log.warning("3D view: %s", e)
+            return
+        pts = pts[:: max(1, len(pts) // 150_000)].astype(np.float32)  # enough to see the room, light to send
+        api.add_point_cloud(f"{root}/scan", points=pts, colors=(175, 165, 150), point_size=0.02)
     for i, g in enumerate(scene.geoms):
+        d = drawable(g)
         name = f"{root}/{g.name or 'geom'}_{i}"
         rgb = (175, 165, 150)
-        pos, wxyz, s = tuple(map(float, g.pos)), _wxyz(g.mat), g.size
-        t = g.type
-        if t == mujoco.mjtGeom.mjGEOM_BOX:
-            op = 0.25 if s[2] < 0.06 and g.pos[2] > 2.0 else None  # a ceiling slab: see through it
-            api.add_box(name, color=rgb, dimensions=tuple(2 * s[:3]), position=pos, wxyz=wxyz, opacity=op)
-        elif t == mujoco.mjtGeom.mjGEOM_SPHERE:
-            api.add_icosphere(name, radius=float(s[0]), color=rgb, position=pos)
-        elif t == mujoco.mjtGeom.mjGEOM_ELLIPSOID:
-            api.add_icosphere(name, radius=1.0, color=rgb, position=pos, wxyz=wxyz, scale=tuple(map(float, s[:3])))
-        elif t in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE):
-            api.add_cylinder(name, radius=float(s[0]), height=float(2 * s[1]), color=rgb, position=pos, wxyz=wxyz)
-        elif t == mujoco.mjtGeom.mjGEOM_MESH and g.vertices is not None:
-            v = g.vertices @ g.mat.T + g.pos
-            hull = ConvexHull(v)
-            api.add_mesh_simple(name, vertices=v.astype(np.float32), faces=hull.simplices.astype(np.uint32), color=rgb)
-        elif t == mujoco.mjtGeom.mjGEOM_PLANE:
-            api.add_grid(
-                name,
-                width=float(2 * s[0]) if s[0] > 0 else 20.0,
-                height=float(2 * s[1]) if s[1] > 0 else 20.0,
-                position=pos,
-                wxyz=wxyz,
-            )
+        pos, wxyz = tuple(map(float, d.pos)), d.wxyz
+        if d.kind == "box":
+            op = 0.25 if d.is_ceiling else None  # see into the room from above
+            api.add_box(name, color=rgb, dimensions=tuple(map(float, d.extents)), position=pos, wxyz=wxyz, opacity=op)
+        elif d.kind in ("sphere", "ellipsoid"):
+            scale = tuple(map(float, d.extents / 2))
+            api.add_icosphere(name, radius=1.0, color=rgb, position=pos, wxyz=wxyz, scale=scale)
+        elif d.kind in ("cylinder", "capsule"):
+            api.add_cylinder(name, radius=d.radius, height=d.length, color=rgb, position=pos, wxyz=wxyz)
+        elif d.kind == "mesh" and d.mesh_vertices is not None:
+            v, faces = d.hull_vertices.astype(np.float32), d.hull_faces.astype(np.uint32)
+            api.add_mesh_simple(name, vertices=v, faces=faces, color=rgb)
+        elif d.kind == "plane":
+            w, h, _ = map(float, d.extents)
+            api.add_grid(name, width=w, height=h, position=pos, wxyz=wxyz)
 
 
 class ViserBridge:
@@ -110,7 +107,7 @@ class ViserBridge:
             aspect=cam.width / cam.height,
             scale=0.25,
             position=tuple(map(float, cam.t_BC)),
-            wxyz=_wxyz(cam.R_CB.T),
+            wxyz=quat_wxyz(cam.R_CB.T),
             color=(40, 40, 40),
         )
 
@@ -127,24 +124,22 @@ class ViserBridge:
         snap = self.service.snapshot()
         if snap is None:
             return
-        if self._scene_name != snap["scene"]:
+        if self._scene_name != snap.scene:
             self.server.scene.reset()
             self._static()
         api = self.server.scene
-        p = snap["position"]
-        yaw = snap["yaw"]
+        p = snap.position
+        yaw = snap.yaw
         self.drone.position = tuple(p)
-        self.drone.wxyz = (float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2)))
-        for c in snap["candidates"]:
-            pts = np.asarray(c["points"], dtype=np.float32)
+        self.drone.wxyz = quat_wxyz(yaw_matrix(yaw))
+        for c in snap.candidates:
+            pts = np.asarray(c.points, dtype=np.float32)
             if len(pts) < 2:
                 continue
             segs = np.stack([pts[:-1], pts[1:]], axis=1)  # (M-1, 2, 3): one batched line-segment call each
-            flown = c["index"] == snap["mode_index"]
-            colour = hex_rgb(c["colour"]) if c["feasible"] and c["enabled"] else (120, 120, 120)
-            api.add_line_segments(
-                f"/candidates/{c['key']}", points=segs, colors=colour, thickness=0.05 if flown else 0.02
-            )
+            flown = c.index == snap.mode_index
+            colour = hex_rgb(c.colour) if c.feasible and c.enabled else (120, 120, 120)
+            api.add_line_segments(f"/candidates/{c.key}", points=segs, colors=colour, thickness=0.05 if flown else 0.02)
         trail = self.service.trail()
         if len(trail) >= 2:
             t = trail[:: max(1, len(trail) // 400)].astype(np.float32)
