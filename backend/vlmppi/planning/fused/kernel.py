@@ -69,34 +69,56 @@ def _esdf_step(px, py, pz, grid, frame, d):
 
 
 @numba.njit(**_opts)
-def _cost_step(px, py, pz, vx, vy, vz, yaw, step_len, d, d_prev, crashed, S, e0, e1, e2, e3, m, sigma, u_hi, cf, step_w,
+def _frame_step(px, py, pz, routed, Vk, Ek, Mk, frame, cst, fr):
+    """The frame every guide reads, at every sample's position, into the rows of ``fr`` (10, N) in
+    terms.line_frame's order: the mode's route (gathers, their own loop) or the straight line
+    (arithmetic: vectorises)."""
+    if routed:
+        for n in range(px.shape[0]):
+            q = terms.route_frame(px[n], py[n], pz[n], Vk, Ek, Mk, frame, cst)
+            fr[0, n], fr[1, n], fr[2, n], fr[3, n], fr[4, n], fr[5, n], fr[6, n], fr[7, n], fr[8, n], fr[9, n] = q
+    else:
+        for n in range(px.shape[0]):
+            q = terms.line_frame(px[n], py[n], pz[n], cst)
+            fr[0, n], fr[1, n], fr[2, n], fr[3, n], fr[4, n], fr[5, n], fr[6, n], fr[7, n], fr[8, n], fr[9, n] = q
+
+
+@numba.njit(**_opts)
+def _cost_step(vx, vy, vz, pz, yaw, step_len, d, fr, d_prev, crashed, S, e0, e1, e2, e3, m, sigma, u_hi, cf, step_w,
                t, terminal, z_now, cst):  # fmt: skip
     """Every cost term of every sample at one step, added into S (J_nav + J_coll + control effort +
     lambda phi J_guide); the contact flag carried in ``crashed``."""
     radius, guide_w, v_max, w_margin = cst[T.C_RADIUS], cst[T.C_GUIDE_W], cf[T.V_MAX], cf[T.W_MARGIN]
-    for n in range(px.shape[0]):
+    e_shift = cf[T.E_SHIFT]
+    dist_nav, e_0, z_axis, lx, ly, gx, gy, gz, inv_g, dist_h = fr[0], fr[1], fr[2], fr[3], fr[4], fr[5], fr[6], fr[7], \
+        fr[8], fr[9]  # fmt: skip
+    for n in range(vx.shape[0]):
         ax, ay, az, ar = sample_controls(e0[n], e1[n], e2[n], e3[n], m, sigma, u_hi, n)
-        x, y, z, wx, wy, wz, dd = px[n], py[n], pz[n], vx[n], vy[n], vz[n], d[n]
+        z, wx, wy, wz, dd = pz[n], vx[n], vy[n], vz[n], d[n]
         gap = dd - radius
-        e_lat, progress, v_long, gx, gy, gz, dist_h, dist = terms.guide_frame(x, y, z, wx, wy, wz, cst)
         speed = math.sqrt(wx * wx + wy * wy + wz * wz)
-        phi = terms.fade(dist_h, cst)
+        phi = terms.fade(dist_h[n], cst)
         c = max(crashed[n], f32(terms.contact(d_prev[n], dd, step_len[n], radius)))  # crashed to the end
         crashed[n], d_prev[n] = c, dd
-        J = terms.nav_cost(dist, speed, v_max, yaw[n], phi, cst) + terminal * dist
+        J = terms.nav_cost(dist_nav[n], speed, v_max, yaw[n], phi, cst) + terminal * dist_nav[n]
         J += terms.collision_cost(c, gap, w_margin, cst)
         J += terms.control_cost(ax, ay, az, ar, cst)
+        v_long = wx * lx[n] + wy * ly[n]
+        v_goal = terms.goal_speed(wx, wy, wz, gx[n], gy[n], gz[n], inv_g[n])
+        e_axis_sq = terms.axis_deviation_sq(z, e_0[n], z_axis[n])
         g = terms.guide_cost(
-            step_w, z, dd, gap, e_lat, progress, v_long, speed, (wx, wy, wz), (gx, gy, gz), dist_h, dist, t, z_now, cf,
-            cst,
+            step_w, z, dd, gap, e_0[n] + e_shift, e_axis_sq, v_long, speed, v_goal, z_axis[n], dist_h[n], t, z_now,
+            cf, cst,
         )  # fmt: skip
         S[n] += J + guide_w * phi * g
 
 
 @numba.njit(**_opts)
-def score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out):
+def score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt,
+               S_out):  # fmt: skip
     """Stage 1 for mode row k: S_out[k, n] = the horizon's sum of J for sample n. Step by step, each a
-    few loops over the N samples (their state in arrays of N), each loop vectorised."""
+    few loops over the N samples (their state in arrays of N), each loop vectorised but the gathers.
+    Routed (``routed``), the guides and J_nav read row k of the route tables Vt, Et, Mt."""
     H, N = eps.shape[2], eps.shape[3]
     cst = terms.const_tuple(const)
     cf = terms.coef_row(coef, k)
@@ -105,30 +127,37 @@ def score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame
     vx, vy, vz = np.full(N, x0[3]), np.full(N, x0[4]), np.full(N, x0[5])
     yaw, d_prev = np.full(N, x0[6]), np.full(N, d0)
     step_len, d = np.empty(N, f32), np.empty(N, f32)
+    fr = np.empty((10, N), f32)
     crashed, S = np.zeros(N, f32), np.zeros(N, f32)
+    kr = k if routed else 0
+    Vk, Ek, Mk = Vt[kr], Et[kr], Mt[kr]
     for h in range(H):
         m = (mean[0, k, h], mean[1, k, h], mean[2, k, h], mean[3, k, h])
         e0, e1, e2, e3 = eps[0, k, h], eps[1, k, h], eps[2, k, h], eps[3, k, h]
         _rollout_step(px, py, pz, vx, vy, vz, yaw, step_len, e0, e1, e2, e3, m, sigma, u_hi, dt)
         _esdf_step(px, py, pz, grid, frame, d)
+        _frame_step(px, py, pz, routed, Vk, Ek, Mk, frame, cst, fr)
         step_w = (per_step[k, 0, h], per_step[k, 1, h], per_step[k, 2, h])
         terminal = cst[T.C_W_TERMINAL] if h == H - 1 else f32(0.0)
-        _cost_step(px, py, pz, vx, vy, vz, yaw, step_len, d, d_prev, crashed, S, e0, e1, e2, e3, m, sigma, u_hi, cf,
+        _cost_step(vx, vy, vz, pz, yaw, step_len, d, fr, d_prev, crashed, S, e0, e1, e2, e3, m, sigma, u_hi, cf,
                    step_w, f32(h + 1) * dt, terminal, z_now, cst)  # fmt: skip
     S_out[k, :] = S
 
 
 @numba.njit(**_opts)
-def score(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out):
+def score(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt, S_out):
     for k in range(eps.shape[1]):
-        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out)
+        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt,
+                   S_out)  # fmt: skip
 
 
 @numba.njit(parallel=True, **_opts)
-def score_parallel(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out):
+def score_parallel(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt,
+                   S_out):  # fmt: skip
     """``score`` with the mode rows spread over numba's threads (planning.threads > 1)."""
     for k in numba.prange(eps.shape[1]):
-        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, S_out)
+        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt,
+                   S_out)  # fmt: skip
 
 
 @numba.njit(**_opts)
@@ -217,16 +246,18 @@ def optimal(U, bias, u_hi, x0, dt, grid, origin, inv_voxel, hi, radius, d0, clea
 
 
 @numba.njit(**_opts)
-def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, out):
+def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, frame, routed, Vt, Et, Mt, out):
     """For tests: every term of terms.py on given states (the reference's layout: p, v (3, K, N, H),
-    yaw, d, step_len (K, N, H), u (4, K, N, H)) into out (13, K, N, H): nav (with the terminal term),
+    yaw, d, step_len (K, N, H), u (4, K, N, H)) into out (14, K, N, H): nav (with the terminal term),
     collision, control, guide (lifted, before the fade), ||e_lat||^2, hug, clearance reward, altitude,
-    goal speed, soft margin, fade, e_lat, v_long."""
+    v_goal, soft margin, fade, e_lat, v_long, J_nav's distance."""
     K, N, H = yaw.shape
     dt = const[T.C_DT]
     radius = const[T.C_RADIUS]
+    cst = terms.const_tuple(const)
     for k in range(K):
-        c = coef[k]
+        c = terms.coef_row(coef, k)
+        kr = k if routed else 0
         for n in range(N):
             crashed = f32(0.0)
             d_prev = d0
@@ -236,28 +267,35 @@ def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, out
                 dd = d[k, n, h]
                 gap = dd - radius
                 t = f32(h + 1) * dt
-                e_lat, progress, v_long, gx, gy, gz, dist_h, dist = terms.guide_frame(x, y, z, wx, wy, wz, const)
+                if routed:
+                    q = terms.route_frame(x, y, z, Vt[kr], Et[kr], Mt[kr], frame, cst)
+                else:
+                    q = terms.line_frame(x, y, z, cst)
+                dist, e0, z_axis, lx, ly, gx, gy, gz, inv_g, dist_h = q
+                e_lat = e0 + c[T.E_SHIFT]
+                v_long = wx * lx + wy * ly
                 speed = math.sqrt(wx * wx + wy * wy + wz * wz)
-                phi = terms.fade(dist_h, const)
+                phi = terms.fade(dist_h, cst)
                 crashed = max(crashed, f32(terms.contact(d_prev, dd, step_len[k, n, h], radius)))
                 d_prev = dd
-                v_goal = terms.goal_speed(wx, wy, wz, gx, gy, gz, dist)
-                terminal = const[T.C_W_TERMINAL] * dist if h == H - 1 else f32(0.0)
-                out[0, k, n, h] = terms.nav_cost(dist, speed, c[T.V_MAX], yaw[k, n, h], phi, const) + terminal
-                out[1, k, n, h] = terms.collision_cost(crashed, gap, c[T.W_MARGIN], const)
-                out[2, k, n, h] = terms.control_cost(u[0, k, n, h], u[1, k, n, h], u[2, k, n, h], u[3, k, n, h], const)
+                v_goal = terms.goal_speed(wx, wy, wz, gx, gy, gz, inv_g)
+                e_axis_sq = terms.axis_deviation_sq(z, e0, z_axis)
+                terminal = cst[T.C_W_TERMINAL] * dist if h == H - 1 else f32(0.0)
+                out[0, k, n, h] = terms.nav_cost(dist, speed, c[T.V_MAX], yaw[k, n, h], phi, cst) + terminal
+                out[1, k, n, h] = terms.collision_cost(crashed, gap, c[T.W_MARGIN], cst)
+                out[2, k, n, h] = terms.control_cost(u[0, k, n, h], u[1, k, n, h], u[2, k, n, h], u[3, k, n, h], cst)
                 step_w = (per_step[k, 0, h], per_step[k, 1, h], per_step[k, 2, h])
                 out[3, k, n, h] = terms.guide_cost(
-                    step_w, z, dd, gap, e_lat, progress, v_long, speed, (wx, wy, wz), (gx, gy, gz), dist_h, dist, t,
-                    z_now, terms.coef_row(coef, k), const,
-                )  # fmt: skip
-                out[4, k, n, h] = terms.axis_deviation_sq(z, e_lat, progress, const)
+                    step_w, z, dd, gap, e_lat, e_axis_sq, v_long, speed, v_goal, z_axis, dist_h, t, z_now, c, cst
+                )
+                out[4, k, n, h] = e_axis_sq
                 out[5, k, n, h] = terms.hug_cost(e_lat, c[T.W_TRK], c[T.HUG_REF], c[T.WRONG_WAY], c[T.W_BARR])
                 out[6, k, n, h] = terms.clearance_reward(dd, c[T.W_CLR], c[T.D_MAX])
+                z_cruise = z_axis if c[T.Z_FROM_ROUTE] > f32(0.5) else c[T.Z_CRUISE]
                 z_ref = terms.high_fly_reference(
-                    z_now, c[T.Z_CRUISE], const[T.C_GOAL_Z], dist_h, t, c[T.Z_RAMP_S], c[T.DESCEND_R]
+                    z_now, z_cruise, cst[T.C_GOAL_Z], dist_h, t, c[T.Z_RAMP_S], c[T.DESCEND_R]
                 )
                 out[7, k, n, h] = terms.altitude_cost(z, z_ref, c[T.W_Z])
                 out[8, k, n, h] = v_goal
                 out[9, k, n, h] = terms.soft_margin(gap, c[T.W_SOFT], c[T.EPS_LOOSE])
-                out[10, k, n, h], out[11, k, n, h], out[12, k, n, h] = phi, e_lat, v_long
+                out[10, k, n, h], out[11, k, n, h], out[12, k, n, h], out[13, k, n, h] = phi, e_lat, v_long, dist

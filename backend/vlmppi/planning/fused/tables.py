@@ -1,17 +1,23 @@
 """What the fused kernel reads, as plain arrays: per-mode guide coefficients, the mission, the shared
-weights, the ESDF's corner table.
+weights, the ESDF's grid and, when the planner routes each mode (planning/routes.py), each mode's
+cost-to-go and route frame.
 
 Every paper mode's guide (eq. 6-10) is one row of coefficients over the same few terms (terms.py),
 so the kernel has no per-mode code: J_guide = w_axis ||e_lat||^2 + w_vlong(t) v_long + w_speed(t) |v|
 + w_trk (e_lat - ref)^2 + w_barr (wrong_way e_lat)_+^2 - w_clr min(d, d_max) + w_z (z - z_ref(t))^2
-- beta v_goal + w_soft (eps_loose - gap)_+^2 + offset(t). A mode whose guide is not such a row (a
-plug-in with a torch guide) has no coefficients here: ``mode_coefficients`` returns None and the
-planner falls back to the torch reference (planning/backend.py).
+- beta v_goal + w_soft (eps_loose - gap)_+^2 + offset(t). The quantities (e_lat, v_long, v_goal,
+||e_lat||^2, the distance J_nav reads) are measured against the straight start-goal line or, routed,
+against the mode's route (terms.line_frame / terms.route_frame), as MppiEnsemble._score does. A mode
+that is not one of the paper's six classes (a plug-in with its own torch guide) has no coefficients
+here: ``mode_coefficients`` returns None and the planner falls back to the torch reference
+(planning/backend.py).
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from ...modes import Aggressive, HighFly, LeftHug, RightHug, SafeCenter, Shortest
 
 # columns of the per-mode coefficient table (K, N_COEF)
 (
@@ -26,13 +32,15 @@ import numpy as np
     Z_CRUISE,
     Z_RAMP_S,
     DESCEND_R,
-    BETA,  # -beta v . g / |g| (eq. 10)
+    BETA,  # -beta v_goal (eq. 10)
     W_SOFT,  # (eps_loose - gap)_+^2 (eq. 10)
     EPS_LOOSE,
     V_MAX,  # J_nav's speed limit of the mode
     W_MARGIN,  # J_coll's nominal-margin weight of the mode
-) = range(16)
-N_COEF = 16
+    E_SHIFT,  # routed: e_lat = e_route + s_k delta_ref (eq. 8's target is the route itself)
+    Z_FROM_ROUTE,  # 1: the cruise altitude is the route's (high_fly, routed), 0: Z_CRUISE
+) = range(18)
+N_COEF = 18
 # rows of the per-step table (K, N_STEP, H)
 W_VLONG, W_SPEED_GUIDE, OFFSET = range(3)
 N_STEP = 3
@@ -70,10 +78,21 @@ N_STEP = 3
 ) = range(28)
 N_CONST = 28
 
+_PAPER_MODES = {m.key: m for m in (Shortest, SafeCenter, LeftHug, RightHug, HighFly, Aggressive)}
 
-def mode_coefficients(key: str, mc, v_max: float, w_margin: float, t: np.ndarray, horizon_s: float):
-    """(coef (N_COEF,), per_step (N_STEP, H)) of mode ``key`` with parameters ``mc``, or None for a mode
-    the kernel does not know. Mirrors costs.guide_cost + costs.guide_offset term by term."""
+
+def knows(mode) -> bool:
+    """Whether the kernel has this mode's guide: one of the paper's six classes, not a plug-in (a
+    plug-in subclass may override any of its methods)."""
+    return _PAPER_MODES.get(mode.key) is type(mode)
+
+
+def mode_coefficients(mode, mc, v_max: float, w_margin: float, t: np.ndarray, horizon_s: float, routed: bool):
+    """(coef (N_COEF,), per_step (N_STEP, H)) of ``mode`` with parameters ``mc``, or None for a mode the
+    kernel does not know. Mirrors each paper mode's guide_terms + guide_offset term by term."""
+    if not knows(mode):
+        return None
+    key = mode.key
     c = np.zeros(N_COEF)
     s = np.zeros((N_STEP, t.shape[0]))
     c[V_MAX], c[W_MARGIN] = v_max, w_margin
@@ -86,18 +105,18 @@ def mode_coefficients(key: str, mc, v_max: float, w_margin: float, t: np.ndarray
         c[W_AXIS], c[W_CLR], c[D_MAX] = mc.w_cen, mc.w_clr, mc.d_max_m
         s[OFFSET] = mc.w_clr * mc.d_max_m
     elif key in ("left_hug", "right_hug"):  # eq. 8
-        side = 1.0 if key == "left_hug" else -1.0
+        side = mode.side
         c[W_TRK], c[HUG_REF], c[WRONG_WAY], c[W_BARR] = mc.w_trk, side * mc.delta_ref_m, -side, mc.w_barr
+        c[E_SHIFT] = side * mc.delta_ref_m if routed else 0.0
     elif key == "high_fly":  # eq. 9: alpha(t) = alpha0 alpha_decay^(t/dt), eta(t) = eta_max t / T
         alpha = mc.alpha0 * mc.alpha_decay ** (t / t[0])
         c[W_Z], c[Z_CRUISE], c[Z_RAMP_S], c[DESCEND_R] = mc.w_z, mc.z_ref_m, mc.z_ramp_s, mc.descend_radius_m
+        c[Z_FROM_ROUTE] = 1.0 if routed else 0.0
         s[W_VLONG], s[W_SPEED_GUIDE] = -alpha, mc.eta_max * t / horizon_s
         s[OFFSET] = alpha * v_max
     elif key == "aggressive":  # eq. 10
         c[BETA], c[W_SOFT], c[EPS_LOOSE] = mc.beta, mc.w_soft, mc.eps_loose_m
         s[OFFSET] = mc.beta * v_max
-    else:
-        return None
     return c, s
 
 
@@ -120,11 +139,39 @@ def shared_constants(cfg, mission, radius_m: float, yaw_goal: float) -> np.ndarr
     return c.astype(np.float32)
 
 
+def _pad_edge(a: np.ndarray, axes: int) -> np.ndarray:
+    """One more node on the far side of each of the first ``axes`` axes, a copy of the last (as the
+    torch tables' replicate padding: a cell at the border reads its own values)."""
+    return np.pad(a, [(0, 1)] * axes + [(0, 0)] * (a.ndim - axes), mode="edge")
+
+
 def esdf_tables(esdf) -> tuple[np.ndarray, np.ndarray]:
-    """The ESDF as the kernel reads it: the grid padded by one node on the far side of each axis (as
-    Esdf's corner table, so a cell at the border reads its own values), flattened, and the lookup's
-    frame [origin(3), 1/voxel, hi(3), strides x, y]."""
-    g = np.pad(np.asarray(esdf.grid, dtype=np.float32), ((0, 1), (0, 1), (0, 1)), mode="edge")
+    """The ESDF as the kernel reads it: the grid padded by one node on the far side of each axis,
+    flattened, and the lookup's frame [origin(3), 1/voxel, hi(3), strides x, y of the padded grid,
+    the stride x of the padded horizontal grid, ny]."""
+    g = _pad_edge(np.asarray(esdf.grid, dtype=np.float32), 3)
     shape = np.array(esdf.grid.shape)
-    frame = np.array([*esdf.origin, 1.0 / esdf.voxel, *(shape - 1 - 1e-4), g.shape[1] * g.shape[2], g.shape[2]])
+    frame = np.array(
+        [*esdf.origin, 1.0 / esdf.voxel, *(shape - 1 - 1e-4), g.shape[1] * g.shape[2], g.shape[2], g.shape[1], shape[1]]
+    )
     return np.ascontiguousarray(g).reshape(-1), frame.astype(np.float32)
+
+
+def route_tables(routes) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each mode's route as the kernel reads it, rows in the ensemble's order (as route_tables.RouteTables
+    builds them for torch): the cost-to-go V (K, padded grid flattened, trilinear, same cells as the
+    ESDF), e_lat of the route frame (K, padded horizontal grid flattened, bilinear) and the other frame
+    channels (z_route, hx, hy, slope) as the mean of each horizontal cell's four corners
+    (K, nx * ny * 4), summed in the torch tables' order."""
+    V = np.stack([np.ascontiguousarray(_pad_edge(np.asarray(r.V, dtype=np.float32), 3)).reshape(-1) for r in routes])
+    E, M = [], []
+    for r in routes:
+        f = _pad_edge(np.asarray(r.frame, dtype=np.float32), 2)  # (nx+1, ny+1, C)
+        nx, ny = f.shape[0] - 1, f.shape[1] - 1
+        E.append(np.ascontiguousarray(f[..., 0]).reshape(-1))
+        corners = [f[i : i + nx, j : j + ny, 1:] for i in (0, 1) for j in (0, 1)]
+        mean = np.float32(0.0)
+        for c in corners:
+            mean = mean + c
+        M.append(np.ascontiguousarray(mean * np.float32(0.25), dtype=np.float32).reshape(-1))
+    return V, np.stack(E), np.stack(M)

@@ -1,10 +1,11 @@
 """The cost terms of one state, as scalar compiled functions: the fused kernel's twin of costs.py.
 
 One function per term (J_nav, the contact test, J_coll, the control effort, and the pieces of the
-guide costs of eq. 6-10), each written as costs.py writes it, in float32. ``guide_frame`` computes,
-in one place, the quantities every guide reads (e_lat, progress along the axis, v_long, the vector to
-the goal, its horizontal and full length): to measure the guides against another frame (a mode's
-route, a cost-to-go field), change it there. tests/test_fused.py pins each term to costs.py.
+guide costs of eq. 6-10), each written as costs.py and the modes write it, in float32. ``line_frame``
+and ``route_frame`` compute, in one place each, the quantities the guides and J_nav read (J_nav's
+distance, e_lat, the axis' altitude, the long direction, the direction of v_goal): against the
+straight start-goal line, or against the mode's route and its cost-to-go (planning/routes.py), as
+the two branches of MppiEnsemble._score. tests/test_fused.py pins each term to the reference.
 
 No function here branches per sample: the kernel's loops over samples vectorise.
 """
@@ -45,15 +46,9 @@ def positive(x):
 
 
 @jit
-def esdf_distance(px, py, pz, grid, frame):
-    """Trilinear signed distance at (px, py, pz), as Esdf.query_planar: clamped to the grid, the cell's
-    eight corners read from the flattened grid (a 1.2 MB grid stays in L2; the reference's table of
-    eight corners per cell is 8x that), lerps along x, then y, then z."""
-    ix = min(max((px - frame[0]) * frame[3], f32(0.0)), frame[4])
-    iy = min(max((py - frame[1]) * frame[3], f32(0.0)), frame[5])
-    iz = min(max((pz - frame[2]) * frame[3], f32(0.0)), frame[6])
-    i, j, k = np.int32(ix), np.int32(iy), np.int32(iz)  # >= 0: truncation is floor
-    fx, fy, fz = ix - f32(i), iy - f32(j), iz - f32(k)
+def trilinear(grid, i, j, k, fx, fy, fz, frame):
+    """The trilinear value in cell (i, j, k) at fractions (fx, fy, fz) of a flattened padded grid (the
+    ESDF's, or a cost-to-go on the same cells): lerps along x, then y, then z, as the torch tables."""
     sx, sy = np.int32(frame[7]), np.int32(frame[8])
     r = i * sx + j * sy + k  # corner (0, 0, 0); the others at +1 (z), +sy (y), +sx (x)
     x00 = grid[r] + fx * (grid[r + sx] - grid[r])
@@ -66,17 +61,60 @@ def esdf_distance(px, py, pz, grid, frame):
 
 
 @jit
-def guide_frame(px, py, pz, vx, vy, vz, const):
-    """The quantities the guides read, from position and velocity: e_lat (+ = left of the mission
-    axis), progress along it, v_long = v . n_long, g = goal - p, |g| horizontally and in full."""
-    rx, ry = px - const[T.C_START_X], py - const[T.C_START_Y]
-    e_lat = rx * const[T.C_NLAT_X] + ry * const[T.C_NLAT_Y]
-    progress = rx * const[T.C_NLONG_X] + ry * const[T.C_NLONG_Y]
-    v_long = vx * const[T.C_NLONG_X] + vy * const[T.C_NLONG_Y]
-    gx, gy, gz = const[T.C_GOAL_X] - px, const[T.C_GOAL_Y] - py, const[T.C_GOAL_Z] - pz
+def esdf_distance(px, py, pz, grid, frame):
+    """Trilinear signed distance at (px, py, pz), as Esdf.query_planar: clamped to the grid, the cell's
+    eight corners read from the flattened grid (a 1.2 MB grid stays in L2; the reference's table of
+    eight corners per cell is 8x that)."""
+    ix = min(max((px - frame[0]) * frame[3], f32(0.0)), frame[4])
+    iy = min(max((py - frame[1]) * frame[3], f32(0.0)), frame[5])
+    iz = min(max((pz - frame[2]) * frame[3], f32(0.0)), frame[6])
+    i, j, k = np.int32(ix), np.int32(iy), np.int32(iz)  # >= 0: truncation is floor
+    return trilinear(grid, i, j, k, ix - f32(i), iy - f32(j), iz - f32(k), frame)
+
+
+@jit
+def line_frame(px, py, pz, cst):
+    """The frame the guides are measured in when the planner does not route: the straight start-goal
+    line (MppiEnsemble._score's straight branch). Returns (dist_nav, e0, z_axis, lx, ly, gx, gy, gz,
+    inv_g, dist_h): J_nav's distance |goal - p|, e_lat (+ = left), the line's altitude at the same
+    progress (||e_lat||^2 = e0^2 + (z - z_axis)^2), n_long, the direction v_goal projects on
+    (g = goal - p) and 1 / |g|, and the horizontal distance to the goal."""
+    rx, ry = px - cst[T.C_START_X], py - cst[T.C_START_Y]
+    e0 = rx * cst[T.C_NLAT_X] + ry * cst[T.C_NLAT_Y]
+    progress = rx * cst[T.C_NLONG_X] + ry * cst[T.C_NLONG_Y]
+    s = min(max(progress * cst[T.C_INV_LENGTH], f32(0.0)), f32(1.0))
+    z_axis = cst[T.C_START_Z] + s * cst[T.C_RISE]
+    gx, gy, gz = cst[T.C_GOAL_X] - px, cst[T.C_GOAL_Y] - py, cst[T.C_GOAL_Z] - pz
     dist_h = math.sqrt(gx * gx + gy * gy)
     dist = math.sqrt(dist_h * dist_h + gz * gz)
-    return e_lat, progress, v_long, gx, gy, gz, dist_h, dist
+    inv_g = f32(1.0) / max(dist, f32(1e-6))
+    return dist, e0, z_axis, cst[T.C_NLONG_X], cst[T.C_NLONG_Y], gx, gy, gz, inv_g, dist_h
+
+
+@jit
+def route_frame(px, py, pz, V, E, M, frame, cst):
+    """The frame of a mode's route (MppiEnsemble._score's routed branch, route_tables.RouteTables'
+    lookup): J_nav's distance is the cost-to-go V (trilinear on the ESDF's cells), e0 the route's e_lat
+    (bilinear), z_axis the route's altitude, (lx, ly) its horizontal tangent, v_goal the speed along the
+    route's 3D direction (hx, hy, slope) / sqrt(1 + slope^2) (cell means). V, E, M are the mode's rows
+    of tables.route_tables. Same return as line_frame."""
+    ix = min(max((px - frame[0]) * frame[3], f32(0.0)), frame[4])
+    iy = min(max((py - frame[1]) * frame[3], f32(0.0)), frame[5])
+    iz = min(max((pz - frame[2]) * frame[3], f32(0.0)), frame[6])
+    i, j, k = np.int32(ix), np.int32(iy), np.int32(iz)
+    fx, fy, fz = ix - f32(i), iy - f32(j), iz - f32(k)
+    dist = trilinear(V, i, j, k, fx, fy, fz, frame)
+    s2 = np.int32(frame[9])  # the padded horizontal grid's x stride
+    r2 = i * s2 + j
+    e_y0 = E[r2] + fx * (E[r2 + s2] - E[r2])
+    e_y1 = E[r2 + 1] + fx * (E[r2 + s2 + 1] - E[r2 + 1])
+    e0 = e_y0 + fy * (e_y1 - e_y0)
+    c = (i * np.int32(frame[10]) + j) * 4  # the cell's means: z_route, hx, hy, slope
+    z_axis, hx, hy, slope = M[c], M[c + 1], M[c + 2], M[c + 3]
+    gx, gy = cst[T.C_GOAL_X] - px, cst[T.C_GOAL_Y] - py
+    dist_h = math.sqrt(gx * gx + gy * gy)
+    inv_g = f32(1.0) / math.sqrt(f32(1.0) + slope * slope)
+    return dist, e0, z_axis, hx, hy, hx, hy, slope, inv_g, dist_h
 
 
 @jit
@@ -121,11 +159,11 @@ def control_cost(ax, ay, az, yaw_rate, const):
 
 
 @jit
-def axis_deviation_sq(pz, e_lat, progress, const):
-    """||e_lat||^2 of eq. 6-7: horizontal offset and height off the start-goal line (costs.axis_deviation_sq)."""
-    s = min(max(progress * const[T.C_INV_LENGTH], f32(0.0)), f32(1.0))
-    dz = pz - const[T.C_START_Z] - s * const[T.C_RISE]
-    return e_lat * e_lat + dz * dz
+def axis_deviation_sq(pz, e0, z_axis):
+    """||e_lat||^2 of eq. 6-7: the horizontal offset from the line (or route) and the height off it
+    (costs.axis_deviation_sq; routed, MppiEnsemble._score's e_axis_sq)."""
+    dz = pz - z_axis
+    return e0 * e0 + dz * dz
 
 
 @jit
@@ -158,9 +196,9 @@ def altitude_cost(pz, z_ref, w_z):
 
 
 @jit
-def goal_speed(vx, vy, vz, gx, gy, gz, dist):
-    """v . g / |g|, g = goal - p: the speed towards the goal (eq. 10)."""
-    return (vx * gx + vy * gy + vz * gz) / max(dist, f32(1e-6))
+def goal_speed(vx, vy, vz, gx, gy, gz, inv_g):
+    """v . g / |g| (eq. 10), g = goal - p or, routed, the route's direction (hx, hy, slope)."""
+    return (vx * gx + vy * gy + vz * gz) * inv_g
 
 
 @jit
@@ -227,21 +265,25 @@ def coef_row(coef, k):
         coef[k, 13],
         coef[k, 14],
         coef[k, 15],
+        coef[k, 16],
+        coef[k, 17],
     )
 
 
 @jit
-def guide_cost(step_w, pz, d, gap, e_lat, progress, v_long, speed, vel, to_goal, dist_h, dist, t, z_now, c, const):
-    """J_guide of one mode at one step, lifted by its offset (costs.guide_cost + costs.guide_offset): the
-    weighted sum of the terms above with the mode's coefficients ``c`` (coef_row) and its per-step
-    weights ``step_w`` = (w_vlong(t), w_speed(t), offset(t)). vel and to_goal are (vx, vy, vz) and
-    g = goal - p. Branch-free: a term whose weight is zero adds zero, and the loop over samples
-    vectorises."""
+def guide_cost(step_w, pz, d, gap, e_lat, e_axis_sq, v_long, speed, v_goal, z_axis, dist_h, t, z_now, c, const):
+    """J_guide of one mode at one step, lifted by its offset (each paper mode's guide_terms +
+    guide_offset): the weighted sum of the terms above with the mode's coefficients ``c`` (coef_row)
+    and its per-step weights ``step_w`` = (w_vlong(t), w_speed(t), offset(t)). e_lat, e_axis_sq, v_long
+    and v_goal are measured in the line's or the route's frame; z_axis is the route's altitude, the
+    cruise altitude of high_fly when routed. Branch-free: a term whose weight is zero adds zero, and
+    the loop over samples vectorises."""
     J = step_w[T.OFFSET] + step_w[T.W_VLONG] * v_long + step_w[T.W_SPEED_GUIDE] * speed
-    J += c[T.W_AXIS] * axis_deviation_sq(pz, e_lat, progress, const)
+    J += c[T.W_AXIS] * e_axis_sq
     J += hug_cost(e_lat, c[T.W_TRK], c[T.HUG_REF], c[T.WRONG_WAY], c[T.W_BARR])
     J += clearance_reward(d, c[T.W_CLR], c[T.D_MAX])
-    z_ref = high_fly_reference(z_now, c[T.Z_CRUISE], const[T.C_GOAL_Z], dist_h, t, c[T.Z_RAMP_S], c[T.DESCEND_R])
+    z_cruise = z_axis if c[T.Z_FROM_ROUTE] > f32(0.5) else c[T.Z_CRUISE]
+    z_ref = high_fly_reference(z_now, z_cruise, const[T.C_GOAL_Z], dist_h, t, c[T.Z_RAMP_S], c[T.DESCEND_R])
     J += altitude_cost(pz, z_ref, c[T.W_Z])
-    J -= c[T.BETA] * goal_speed(vel[0], vel[1], vel[2], to_goal[0], to_goal[1], to_goal[2], dist)
+    J -= c[T.BETA] * v_goal
     return J + soft_margin(gap, c[T.W_SOFT], c[T.EPS_LOOSE])
