@@ -48,6 +48,9 @@ class LowFly(Mode):
         dz = r.p[2] - z_ref
         return p.w_z * dz * dz - p.alpha_fwd * r.v_long
 
+    def route_altitude(self, p: LowFlyParams, z_floor: float) -> float:
+        return z_floor + p.height_m  # the global route (and its cost-to-go) keeps low too
+
     def guide_offset(self, p: LowFlyParams, ctx) -> float:
         return p.alpha_fwd * p.v_max_mps  # >= 0 up to the speed limit, like shortest
 

@@ -88,7 +88,7 @@ def test_each_telemetry_field_is_declared_once():
     # words used for other things too (FlightResult.planner_ms is the list of every step's; vehicle, safety and
     # camera are also config sections and the loop's parts)
     generic = {"t", "mode", "yaw", "selector", "instruction", "position", "velocity", "planner_ms"}
-    generic |= {"vehicle", "safety", "camera"}
+    generic |= {"vehicle", "safety", "camera", "stalled"}  # stalled: also the plan's flags and a campaign column
     names = [n for n in messages.FlightTelemetry.model_fields if n not in generic]
     backend = ROOT / "backend" / "vlmppi"
     offenders = []

@@ -37,6 +37,7 @@ def _figure(times: list[float], shape: list[int], backend: str) -> dict:
         "backend": backend,
         "median_ms": round(med, 3),
         "p90_ms": round(float(np.percentile(times, 90)), 3),
+        "min_ms": round(min(times), 3),  # the fastest step is what a busy machine disturbs least
         "state_steps_per_s": round(int(np.prod(shape)) / (med / 1e3)),
     }
 
@@ -81,6 +82,22 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
         "paper_size": round(res["paper_size_reference"]["median_ms"] / res["paper_size"]["median_ms"], 2),
         "large": round(res["large_reference"]["median_ms"] / res["large"]["median_ms"], 2),
     }
+    # the default step without the modes' routes (J_nav and the guides on the straight start-goal line),
+    # step for step alternating with the routed one so that a busy machine slows both alike
+    settings.planning.routes.enabled = False
+    line = ens(N, H)
+    settings.planning.routes.enabled = True
+    routed_t, line_t = [], []
+    for i in range(iterations + 20):
+        for pl, out in ((small, routed_t), (line, line_t)):
+            t0 = time.perf_counter()
+            pl.step(x, now_s=i * 0.05)
+            if i >= 20:
+                out.append((time.perf_counter() - t0) * 1e3)
+    med = statistics.median
+    res["straight_line"] = {"median_ms": round(med(line_t), 3), "min_ms": round(min(line_t), 3), "backend": default}
+    res["routes_over_straight_line"] = round(med(routed_t) / med(line_t), 3)
+    res["routes_over_straight_line_min"] = round(min(routed_t) / min(line_t), 3)
     separate = _time_steps([ens(N, H, modes=[k]) for k in range(K)], x, iterations)
     res["separate"] = {"median_ms": round(statistics.median(separate), 3), "backend": default}
     res["separate_over_batched"] = round(statistics.median(separate) / res["paper_size"]["median_ms"], 2)

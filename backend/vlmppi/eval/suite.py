@@ -20,7 +20,7 @@ from .report import (
     write_csv,
     write_tracks,
 )
-from .trials import FlightsFailed, trial_specs
+from .trials import FlightsFailed, prepare_world, trial_specs
 
 
 def run_eval(
@@ -38,11 +38,9 @@ def run_eval(
     """The suites' flights go to ``executor`` (local processes or Ray); the campaign folder
     ``out/flights`` keeps every finished flight, so the same command run again flies only the
     missing ones (FlightsFailed when some failed: the rest are kept)."""
-    from ..runtime.flight import world_for
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    esdf = world_for(scene, settings)
+    esdf = prepare_world(scene, settings)
     r = settings.vehicle.radius_m
     suites = ["modes", "language"] if suite == "all" else [suite]
     t0 = time.monotonic()

@@ -11,7 +11,7 @@ import logging
 from pathlib import Path
 
 from ..config import Settings
-from ..modes import BY_KEY, MODES
+from ..modes import BY_KEY, KEYS, MODES
 from ..world.scene import Scene
 from .executors import Campaign, FlightFailure, FlightSpec, Trial, progress_printer, run_flights
 
@@ -112,6 +112,19 @@ class FlightsFailed(Exception):
         super().__init__(f"{len(failures)} flight(s) failed: {listed}")
 
 
+def prepare_world(scene: Scene, settings: Settings):
+    """Build and cache the scene's ESDF and the modes' routes once, before the workers start (each
+    would build its own otherwise); returns the ESDF."""
+    from ..runtime.flight import world_for
+
+    esdf = world_for(scene, settings)
+    if settings.planning.routes.enabled:
+        from ..planning.routes import mode_routes
+
+        mode_routes(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, list(KEYS))
+    return esdf
+
+
 def run_trials(
     settings: Settings,
     scene: Scene,
@@ -125,9 +138,7 @@ def run_trials(
     campaign: Campaign | None = None,
 ) -> list[Trial]:
     """Fly a suite's trials; FlightsFailed after the rest have flown when any failed."""
-    from ..runtime.flight import world_for
-
-    world_for(scene, settings)  # build and cache the ESDF once, before the workers start
+    prepare_world(scene, settings)
     specs = trial_specs(settings, scene, suite, trials, modes)
     tick = progress_printer(suite, len(specs), progress)
     run = run_flights(specs, executor=executor, workers=workers, address=address, campaign=campaign, progress=tick)

@@ -24,6 +24,9 @@ class PlanResult:
     min_gap: np.ndarray  # (K,) metres, smallest hull clearance along it
     cost: np.ndarray  # (K,) cost of each mode's mean sequence before this update
     compute_ms: float
+    cost_to_go: np.ndarray | None = None  # (K,) each mode's cost-to-go (route metres) at the planned-from state
+    progress: np.ndarray | None = None  # (K,) how much of it the optimal trajectory gains over the horizon
+    stalled: np.ndarray | None = None  # (K,) bool, set by the mission's progress watch (planning/progress.py)
 
 
 def heading_to_goal(mission: Mission) -> float:
