@@ -7,6 +7,9 @@ import torch
 from scipy import stats
 
 from vlmppi.modes import MODES
+from vlmppi.modes.aggressive import guide_cost_aggressive
+from vlmppi.modes.hug import guide_cost_hug
+from vlmppi.modes.safe_center import guide_cost_safe_center
 from vlmppi.planning import costs
 from vlmppi.planning.dynamics import rollout
 from vlmppi.planning.ensemble import MppiEnsemble
@@ -19,107 +22,158 @@ def _mission(goal_z: float) -> Mission:
     return Mission(start=np.array([0.0, 0.0, 1.0]), goal=np.array([7.0, 2.0, goal_z]))
 
 
-def _reference_terms(ens: MppiEnsemble, x0: torch.Tensor, u: torch.Tensor, z_now: float):
-    """What MppiEnsemble._score computes, term by term, with the states it rolls out."""
-    nav, col = ens.cfg.nav, ens.cfg.collision
-    p, v, yaw, steps = rollout(x0, u, ens.dt, with_steps=True)
-    d = ens.esdf.query_planar(p)
-    g = ens._goal - p
-    dist_h = torch.hypot(g[0], g[1])
-    r = costs.RolloutBatch(
-        p=p,
-        v=v,
-        yaw=yaw,
-        d=d,
-        gap=d - ens.radius,
-        e_lat=costs.lateral_offset(p, ens.m),
-        speed=(v * v).sum(0).sqrt(),
-        v_long=v[0] * ens.m.n_long[0] + v[1] * ens.m.n_long[1],
-        dist_goal=torch.hypot(dist_h, g[2]),
-        fade=(dist_h / nav.slow_radius_m).clamp(max=1.0),
-        t=ens.t,
-        to_goal=g,
-        m=ens.m,
+@pytest.fixture(scope="module")
+def bent_room(tmp_path_factory):
+    """A generated room with an obstacle on the start-goal axis (world/generate.py, seed 4): every mode's
+    route bends around it, so the route frame, its tangent and the cost-to-go differ from the line's."""
+    from vlmppi.config import Settings
+    from vlmppi.runtime.flight import world_for
+    from vlmppi.world.generate import generate_room
+    from vlmppi.world.scene import load_scene
+
+    room = generate_room(4)
+    assert room.axis_obstacle
+    folder = tmp_path_factory.mktemp("bent_room")
+    (folder / "scene.xml").write_text(room.xml)
+    s = Settings()
+    s.planning.routes.cache_dir = folder / "routes"
+    csv = lambda p: ",".join(str(v) for v in p)  # noqa: E731
+    scene = load_scene(str(folder / "scene.xml"), s.world.scenes_dir, start=csv(room.start), goal=csv(room.goal))
+    return s, scene, world_for(scene, s)
+
+
+def _planning(settings, routed: bool):
+    return settings.planning.model_copy(
+        update={"routes": settings.planning.routes.model_copy(update={"enabled": routed})}
     )
-    hit = costs.collisions(d, ens._d0, steps, ens.radius)
-    out = {
-        "nav": costs.nav_cost(
-            r, nav.w_goal, nav.w_terminal, nav.w_speed, ens.v_max, nav.w_yaw, ens.yaw_goal, nav.w_arrive
-        ),
-        "collision": costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, ens.w_margin),
-        "control": costs.control_cost(u, ens.inv_sigma2, nav.w_ctrl),
-        "guide": ens.guide(r, z_now, ens._z_goal, dist_h),
-        "fade": r.fade,
-        "e_lat": r.e_lat,
-        "v_long": r.v_long,
-    }
-    per_mode = []
-    for k, i in enumerate(ens.modes):
-        key, mc = MODES[i].key, ens.mode_cfg(i)
-        row = r.row(k)
-        own = costs.guide_cost(key, mc, row, z_now, ens._z_goal, dist_h[k], ens.H * ens.dt)
-        per_mode.append(own + costs.guide_offset(key, mc, mc.v_max_mps, ens.t))
-    out["guide_per_mode"] = torch.stack(per_mode)
-    return out, (p, v, yaw, steps, d, r)
+
+
+def _world(which, settings, apartment, apartment_esdf, bent_room, goal_z=1.0):
+    """(settings, esdf, mission) of the apartment (with a goal off its axis) or the generated room."""
+    if which == "apartment":
+        return settings, apartment_esdf, _mission(goal_z)
+    s, scene, esdf = bent_room
+    return s, esdf, scene.mission
+
+
+def _captured_batch(ens: MppiEnsemble, x0: torch.Tensor, u: torch.Tensor, z_now: float):
+    """The RolloutBatch MppiEnsemble._score builds (routed or on the line), caught as it reaches the
+    guide, and the total cost _score returns."""
+    seen = {}
+    guide = ens.guide
+
+    def catch(r, z):
+        seen["r"] = r
+        return guide(r, z)
+
+    ens.guide = catch
+    try:
+        with torch.inference_mode():
+            S = ens._score(x0, u, z_now)
+    finally:
+        ens.guide = guide
+    return seen["r"], S
 
 
 @pytest.mark.parametrize(
-    "modes,goal_z", [([0, 1, 2, 3, 4, 5], 1.0), ([5, 3, 1, 4, 0, 2], 1.6), ([4], 0.7), ([2, 3], 1.0)]
+    "where,routed,modes,goal_z",
+    [
+        ("apartment", False, [0, 1, 2, 3, 4, 5], 1.0),
+        ("apartment", False, [5, 3, 1, 4, 0, 2], 1.6),
+        ("apartment", True, [0, 1, 2, 3, 4, 5], 1.0),
+        ("apartment", True, [4, 2], 0.7),
+        ("bent_room", True, [0, 1, 2, 3, 4, 5], None),
+        ("bent_room", True, [3, 5, 1], None),
+        ("bent_room", False, [4, 0], None),
+    ],
 )
-def test_each_term_matches_costs_py(settings, apartment_esdf, modes, goal_z):
-    """terms.py on the reference's own states equals costs.py term by term: J_nav, J_coll (with the
-    contact test), the control effort, and every mode's guide (eq. 6-10, lifted by its offset)."""
-    m = _mission(goal_z)
+def test_each_term_matches_the_reference(settings, apartment, apartment_esdf, bent_room, where, routed, modes, goal_z):
+    """terms.py on the reference's own states equals what MppiEnsemble._score computes, term by term: J_nav
+    (its distance: the cost-to-go when routed), J_coll (with the contact test), the control effort, the
+    route frame's (or the line's) e_lat, v_long, v_goal and ||e_lat||^2, and every mode's guide (eq. 6-10,
+    lifted by its offset; high_fly at its route's altitude when routed), also against each mode's own
+    guide_cost; and the sum, the cost of every sample."""
+    s, esdf, m = _world(where, settings, apartment, apartment_esdf, bent_room, goal_z or 1.0)
+    cfg = _planning(s, routed)
     N, H = 24, 32
-    ens = MppiEnsemble(settings.planning, settings.modes, apartment_esdf, m, 0.16, modes=modes, num_samples=N)
-    fu = FusedEnsemble(settings.planning, settings.modes, apartment_esdf, m, 0.16, modes=modes, num_samples=N)
+    ens = MppiEnsemble(cfg, s.modes, esdf, m, 0.16, modes=modes, num_samples=N)
+    fu = FusedEnsemble(cfg, s.modes, esdf, m, 0.16, modes=modes, num_samples=N)
+    assert (ens.route_tables is None) == (fu.route_tables is None) == (not routed)
     g = torch.Generator().manual_seed(11 + len(modes))
-    x0 = torch.tensor([0.5, 0.2, 1.1, 0.4, -0.2, 0.1, 0.3])
-    ens._d0 = apartment_esdf.distance_at(x0[0:3].numpy())
+    start = np.asarray(m.start, dtype=np.float32)
+    x0 = torch.tensor([*(start + [0.5, 0.2, 0.1]), 0.4, -0.2, 0.1, 0.3], dtype=torch.float32)
+    ens._d0 = esdf.distance_at(x0[0:3].numpy())
     u = torch.randn(4, len(modes), N, H, generator=g) * 1.5  # wide: some samples reach walls and crash
-    z_now = 1.1
-    ref, (p, v, yaw, steps, d, r) = _reference_terms(ens, x0, u, z_now)
-    out = np.zeros((13, len(modes), N, H), np.float32)
+    z_now = float(x0[2])
+    r, S = _captured_batch(ens, x0, u, z_now)
+    p, v, yaw, steps = rollout(x0, u, ens.dt, with_steps=True)
+    out = np.zeros((14, len(modes), N, H), np.float32)
     f32 = np.float32
     kernel.score_terms(
-        *(np.ascontiguousarray(a.numpy()) for a in (p, v, yaw, u, d, steps)),
-        f32(ens._d0), f32(z_now), fu.coef, fu.per_step, fu.const, out,
+        *(np.ascontiguousarray(a.numpy()) for a in (p, v, yaw, u, r.d, steps)),
+        f32(ens._d0), f32(z_now), fu.coef, fu.per_step, fu.const, fu._frame, routed, *fu._route_arrays, out,
     )  # fmt: skip
     assert r.d.min() < ens.radius < r.d.max(), "the batch should hold both free and crashed samples"
     close = lambda a, b, tol=1e-4: np.testing.assert_allclose(a, b.numpy(), rtol=tol, atol=tol)  # noqa: E731
-    close(out[0], ref["nav"])
-    close(out[1], ref["collision"])
-    close(out[2], ref["control"])
-    close(out[3], ref["guide"], 2e-4)
-    close(out[3], ref["guide_per_mode"], 2e-4)
-    close(out[10], ref["fade"])
-    close(out[11], ref["e_lat"])
-    close(out[12], ref["v_long"])
-    # the guide's pieces, each against its own function in costs.py on the rows of the mode that uses it
+    nav, col = ens.cfg.nav, ens.cfg.collision
+    close(out[13], r.dist_goal)
+    close(out[11], r.e_lat)
+    close(out[12], r.v_long)
+    close(out[10], r.fade)
+    nav_ref = costs.nav_cost(
+        r, nav.w_goal, nav.w_terminal, nav.w_speed, ens.v_max, nav.w_yaw, ens.yaw_goal, nav.w_arrive
+    )
+    close(out[0], nav_ref)
+    hit = costs.collisions(r.d, ens._d0, steps, ens.radius)
+    close(out[1], costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, ens.w_margin))
+    close(out[2], costs.control_cost(u, ens.inv_sigma2, nav.w_ctrl))
+    close(out[3], ens.guide(r, z_now), 2e-4)
+    ctx = ens.guide.ctx
     for k, i in enumerate(modes):
-        key, mc, row = MODES[i].key, ens.mode_cfg(i), r.row(k)
-        if key in ("shortest", "safe_center"):
-            close(out[4, k], row.e_axis_sq)
-        if key == "safe_center":
-            close(out[6, k], costs.guide_cost_safe_center(row, 0.0, mc.w_clr, mc.d_max_m))
-        if key in ("left_hug", "right_hug"):
-            side = 1.0 if key == "left_hug" else -1.0
-            close(out[5, k], costs.guide_cost_hug(row, side, mc.w_trk, mc.w_barr, mc.delta_ref_m))
-        if key == "high_fly":
-            z_ref = costs.high_fly_reference(
-                z_now, mc.z_ref_m, m.goal[2], torch.hypot(*(ens._goal - p)[0:2])[k], ens.t, mc.z_ramp_s,
-                mc.descend_radius_m,
-            )  # fmt: skip
-            close(out[7, k], mc.w_z * (p[2, k] - z_ref) ** 2)
-        if key == "aggressive":
-            close(out[8, k], row.v_goal)
-            close(out[9, k], costs.guide_cost_aggressive(row, 0.0, mc.w_soft, mc.eps_loose_m))
+        mode, mc, row = MODES[i], ens.mode_cfg(i), r.rows(slice(k, k + 1))
+        close(out[3, k], (mode.guide_cost(row, mc, ctx) + mode.guide_offset(mc, ctx))[0], 2e-4)
+        close(out[4, k], row.e_axis_sq[0])
+        close(out[8, k], row.v_goal[0])
+        if mode.key == "safe_center":
+            close(out[6, k], guide_cost_safe_center(row, 0.0, mc.w_clr, mc.d_max_m)[0])
+        if mode.key in ("left_hug", "right_hug"):
+            close(out[5, k], guide_cost_hug(row, mode.side, mc.w_trk, mc.w_barr, mc.delta_ref_m)[0])
+        if mode.key == "aggressive":
+            close(out[9, k], guide_cost_aggressive(row, 0.0, mc.w_soft, mc.eps_loose_m)[0])
+    total = out[0] + out[1] + out[2] + ens.cfg.guide_weight * out[10] * out[3]
+    np.testing.assert_allclose(total.sum(-1), S.numpy(), rtol=1e-4, atol=2e-2)
+    if routed and where == "bent_room":  # the route frame is not the line's here
+        e_line = costs.lateral_offset(p, ens.m)
+        assert (e_line - r.e_lat).abs().max() > 0.3
 
 
-def test_unknown_mode_has_no_fused_guide(settings):
+def test_a_plugin_mode_runs_on_the_torch_reference_and_says_so_once(settings, apartment, apartment_esdf, caplog):
+    """examples/custom_mode.py's low_fly brings its own guide cost: the kernel has no row for it, so a
+    planner with it runs the torch reference (every mode of it), logs why once, and says so in its
+    ``fallback_reason`` (the flight's telemetry shows it); without it the fused step runs."""
+    import logging
+
+    from conftest import ROOT
+    from vlmppi.modes import registered
+    from vlmppi.planning import backend
+
+    m, r = apartment.mission, settings.vehicle.radius_m
     t = np.arange(1, 33) * 0.1
-    assert tables.mode_coefficients("a_plugin_mode", settings.modes.shortest, 1.2, 400.0, t, 3.2) is None
-    assert tables.mode_coefficients("shortest", settings.modes.shortest, 1.2, 400.0, t, 3.2) is not None
+    with registered(ROOT / "examples" / "custom_mode.py") as (low_fly,):
+        assert not tables.knows(low_fly) and all(tables.knows(MODES[i]) for i in range(6))
+        assert tables.mode_coefficients(low_fly, settings.modes.params("low_fly"), 1.2, 400.0, t, 3.2, True) is None
+        backend._warned.clear()
+        with caplog.at_level(logging.WARNING, logger="vlmppi.planning.backend"):
+            planners = [
+                backend.make_ensemble(settings.planning, settings.modes, apartment_esdf, m, r, seed=s) for s in (0, 1)
+            ]
+        assert all(type(p) is MppiEnsemble and p.K == 7 for p in planners)
+        assert "low_fly" in planners[0].fallback_reason
+        said = [rec.message for rec in caplog.records if "fused backend unavailable" in rec.message]
+        assert len(said) == 1 and "low_fly" in said[0], said
+        paper_only = backend.make_ensemble(settings.planning, settings.modes, apartment_esdf, m, r, modes=[0, 4])
+        assert type(paper_only) is FusedEnsemble
+    assert type(backend.make_ensemble(settings.planning, settings.modes, apartment_esdf, m, r)) is FusedEnsemble
 
 
 def _random_nominal(ens, fu, g):
@@ -129,37 +183,57 @@ def _random_nominal(ens, fu, g):
 
 
 @pytest.mark.parametrize(
-    "modes,N,H,goal_z",
-    [(None, 128, 32, 1.0), ([3, 0, 5], 64, 20, 1.4), ([4, 1], 48, 40, 0.8), ([2], 32, 16, 1.0)],
+    "where,routed,modes,N,H,goal_z",
+    [
+        ("apartment", False, None, 128, 32, 1.0),
+        ("apartment", False, [3, 0, 5], 64, 20, 1.4),
+        ("apartment", True, None, 128, 32, 1.0),
+        ("apartment", True, [4, 1], 48, 40, 0.8),
+        ("bent_room", True, None, 128, 32, None),
+        ("bent_room", True, [2], 32, 16, None),
+    ],
 )
-def test_fused_step_matches_the_reference_on_the_same_samples(settings, apartment_esdf, modes, N, H, goal_z):
-    """Random states and nominal sequences, the same samples in both: the cost of each mode's mean,
-    the updated nominal (eq. 3-4), the optimal trajectories and their feasibility agree."""
-    m = _mission(goal_z)
-    r = settings.vehicle.radius_m
+def test_fused_step_matches_the_reference_on_the_same_samples(
+    settings, apartment, apartment_esdf, bent_room, where, routed, modes, N, H, goal_z
+):
+    """Random states and nominal sequences, the same samples in both, routed or on the line: the cost of
+    each mode's mean, the updated nominal (eq. 3-4, with the bias in the route's frame when routed), the
+    optimal trajectories and their feasibility, and the progress watch's inputs (each mode's cost-to-go
+    and its gain over the horizon) agree."""
+    s, esdf, m = _world(where, settings, apartment, apartment_esdf, bent_room, goal_z or 1.0)
+    cfg = _planning(s, routed)
+    r = s.vehicle.radius_m
     kw = dict(modes=modes, num_samples=N, horizon=H)
-    ens = MppiEnsemble(settings.planning, settings.modes, apartment_esdf, m, r, **kw)
-    fu = FusedEnsemble(settings.planning, settings.modes, apartment_esdf, m, r, **kw)
+    ens = MppiEnsemble(cfg, s.modes, esdf, m, r, **kw)
+    fu = FusedEnsemble(cfg, s.modes, esdf, m, r, **kw)
     g = torch.Generator().manual_seed(N + H)
     rng = np.random.default_rng(N)
+    lo, hi = np.minimum(m.start, m.goal), np.maximum(m.start, m.goal)
     for _ in range(4):
-        x = np.array([*rng.uniform([0.0, -0.8, 0.6], [5.0, 0.8, 1.8]), *rng.normal(0, 0.6, 3), rng.normal(0, 0.5)])
+        p0 = rng.uniform(lo + [0.0, -0.8, -0.3], hi + [0.0, 0.8, 0.6])
+        x = np.array([*p0, *rng.normal(0, 0.6, 3), rng.normal(0, 0.5)])
         _random_nominal(ens, fu, g)
         state = ens.gen.get_state()
         eps = torch.randn(4, ens.K, ens.N, ens.H, generator=ens.gen)
         ens.gen.set_state(state)  # the reference draws these same samples in its step
         a = ens.step(x)
         b = fu.step(x, eps=eps.numpy())
+        np.testing.assert_allclose(fu.bias, ens.bias.numpy(), atol=1e-6)
         np.testing.assert_allclose(b.cost, a.cost, rtol=1e-4, atol=1e-3)
         # where every sample of a mode crashed, its costs are ~2e5 and float32 resolves them to 0.016:
         # both implementations' rounding (~0.1 over the horizon) moves the weights by ~2 %
-        crashed = fu._S.min(axis=1) >= settings.planning.collision.hit_cost
+        crashed = fu._S.min(axis=1) >= s.planning.collision.hit_cost
         tol = np.where(crashed, 2e-2, 2e-3)[None, :, None]
         assert (np.abs(fu.U - ens.U.numpy()) <= tol + 1e-3 * np.abs(ens.U.numpy())).all()
         np.testing.assert_allclose(b.states, a.states, atol=2e-3)
         np.testing.assert_allclose(b.min_gap, a.min_gap, atol=2e-3)
         assert (b.feasible == a.feasible).all()
+        np.testing.assert_allclose(b.cost_to_go, a.cost_to_go, atol=2e-3)
+        np.testing.assert_allclose(b.progress, a.progress, atol=2e-3)
         assert b.modes == a.modes and np.array_equal(b.times, a.times)
+    fu.reset_mode(0)
+    ens.reset_mode(0)
+    assert not fu.U[:, 0].any() and np.allclose(fu.U, ens.U.numpy(), atol=2e-2)
 
 
 def test_fused_warm_start_shift_matches_the_reference(settings, apartment, apartment_esdf):

@@ -34,6 +34,9 @@ def resolve_device(device: str) -> str:
 
 
 class MppiEnsemble:
+    backend = "torch"
+    fallback_reason: str | None = None  # why the torch reference runs where the fused step was asked for
+
     def __init__(
         self,
         cfg: PlanningConfig,

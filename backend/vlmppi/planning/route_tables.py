@@ -3,14 +3,15 @@
 Per mode: its cost-to-go V (trilinear, 3D) and its route frame (bilinear over x, y: e_lat, the route's
 altitude, horizontal tangent, slope). Both are stored corner-major like the ESDF (one row gather per
 point, then lerps), one block of rows per mode, and indexed with the ESDF's own cell of each point, so a
-lookup of all K x N x H states adds two gathers to the step.
+lookup of all K x N x H states adds two gathers to the step. ``RouteFields`` is the numpy part (a few
+points: the optimal trajectories, the drone's own state), which the fused planner uses with no torch.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import torch
 
+from ..lazy import torch
 from ..world.esdf import Esdf
 from .routes import FRAME_CHANNELS, ModeRoute
 
@@ -51,48 +52,13 @@ def route_tables_for(routes: list[ModeRoute], esdf: Esdf, device: str = "cpu") -
     return rt
 
 
-class RouteTables:
-    """The cost-to-go and route frame of K modes (rows in the ensemble's order)."""
+class RouteFields:
+    """The routes of K modes (rows in the ensemble's order) and their fields, looked up in numpy."""
 
-    def __init__(self, routes: list[ModeRoute], esdf: Esdf, device: str = "cpu"):
+    def __init__(self, routes: list[ModeRoute], esdf: Esdf):
         self.routes = routes
         self.esdf = esdf
         self.K = len(routes)
-        nx, ny, nz = esdf.grid.shape
-        self.n3, self.n2, self.ny = nx * ny * nz, nx * ny, ny
-        f32 = torch.float32
-        self._V = torch.cat([_corner_rows_3d(torch.as_tensor(r.V, dtype=f32)) for r in routes]).contiguous().to(device)
-        self._F = torch.cat([_frame_rows(torch.as_tensor(r.frame, dtype=f32)) for r in routes])
-        self._F = self._F.contiguous().to(device)
-        self._s2 = torch.tensor([[float(ny), 1.0, 0.0]], dtype=f32, device=device)
-        self._offsets: dict[tuple, tuple[torch.Tensor, torch.Tensor]] = {}
-        self.device = device
-
-    def _offs(self, shape: tuple) -> tuple[torch.Tensor, torch.Tensor]:
-        """Row offsets of each point's mode block, for points shaped (K, ...)."""
-        if shape not in self._offsets:
-            per = int(np.prod(shape[1:])) if len(shape) > 1 else 1
-            k = torch.arange(self.K, dtype=torch.int32, device=self.device).repeat_interleave(per)
-            self._offsets[shape] = (k * self.n3, k * self.n2)
-        return self._offsets[shape]
-
-    def lookup(self, i0: torch.Tensor, f: torch.Tensor, cell: torch.Tensor, shape) -> tuple[torch.Tensor, torch.Tensor]:
-        """V (K, ...) and the frame (C, K, ...) at points located by ``Esdf.locate`` (row k = mode k)."""
-        shape = tuple(shape)
-        o3, o2 = self._offs(shape)
-        fx, fy, fz = (f[i].reshape(-1) for i in range(3))
-        v = self._V.index_select(0, cell + o3).T  # (8, M) corners [x][y][z]
-        v = torch.lerp(v[0:4], v[4:8], fx, out=f.new_empty(4, v.shape[1]))  # into contiguous rows (as Esdf)
-        v = torch.lerp(v[0:2], v[2:4], fy)
-        V = torch.lerp(v[0], v[1], fz).view(shape)
-        cell2 = torch.mm(self._s2, i0.reshape(3, -1)).int()[0] + o2
-        w = self._F.index_select(0, cell2).T  # (8, M): e_lat at [x0y0, x0y1, x1y0, x1y1], then the cell means
-        F = f.new_empty(C, w.shape[1])
-        F[1:] = w[4:]
-        e = torch.lerp(w[0:2], w[2:4], fx, out=f.new_empty(2, w.shape[1]))
-        torch.lerp(e[0], e[1], fy, out=F[0])
-        F = F.view(C, *shape)
-        return V, F
 
     # numpy, for a few points (the optimal trajectories, the drone's own state): all modes at once
     def values_np(self, p: np.ndarray) -> np.ndarray:
@@ -132,3 +98,45 @@ class RouteTables:
         a = fr[:, i, j] * (1 - ty) + fr[:, i, j + 1] * ty
         b = fr[:, i + 1, j] * (1 - ty) + fr[:, i + 1, j + 1] * ty
         return a * (1 - tx) + b * tx
+
+
+class RouteTables(RouteFields):
+    """The cost-to-go and route frame of K modes (rows in the ensemble's order), as torch tables."""
+
+    def __init__(self, routes: list[ModeRoute], esdf: Esdf, device: str = "cpu"):
+        super().__init__(routes, esdf)
+        nx, ny, nz = esdf.grid.shape
+        self.n3, self.n2, self.ny = nx * ny * nz, nx * ny, ny
+        f32 = torch.float32
+        self._V = torch.cat([_corner_rows_3d(torch.as_tensor(r.V, dtype=f32)) for r in routes]).contiguous().to(device)
+        self._F = torch.cat([_frame_rows(torch.as_tensor(r.frame, dtype=f32)) for r in routes])
+        self._F = self._F.contiguous().to(device)
+        self._s2 = torch.tensor([[float(ny), 1.0, 0.0]], dtype=f32, device=device)
+        self._offsets: dict[tuple, tuple[torch.Tensor, torch.Tensor]] = {}
+        self.device = device
+
+    def _offs(self, shape: tuple) -> tuple[torch.Tensor, torch.Tensor]:
+        """Row offsets of each point's mode block, for points shaped (K, ...)."""
+        if shape not in self._offsets:
+            per = int(np.prod(shape[1:])) if len(shape) > 1 else 1
+            k = torch.arange(self.K, dtype=torch.int32, device=self.device).repeat_interleave(per)
+            self._offsets[shape] = (k * self.n3, k * self.n2)
+        return self._offsets[shape]
+
+    def lookup(self, i0: torch.Tensor, f: torch.Tensor, cell: torch.Tensor, shape) -> tuple[torch.Tensor, torch.Tensor]:
+        """V (K, ...) and the frame (C, K, ...) at points located by ``Esdf.locate`` (row k = mode k)."""
+        shape = tuple(shape)
+        o3, o2 = self._offs(shape)
+        fx, fy, fz = (f[i].reshape(-1) for i in range(3))
+        v = self._V.index_select(0, cell + o3).T  # (8, M) corners [x][y][z]
+        v = torch.lerp(v[0:4], v[4:8], fx, out=f.new_empty(4, v.shape[1]))  # into contiguous rows (as Esdf)
+        v = torch.lerp(v[0:2], v[2:4], fy)
+        V = torch.lerp(v[0], v[1], fz).view(shape)
+        cell2 = torch.mm(self._s2, i0.reshape(3, -1)).int()[0] + o2
+        w = self._F.index_select(0, cell2).T  # (8, M): e_lat at [x0y0, x0y1, x1y0, x1y1], then the cell means
+        F = f.new_empty(C, w.shape[1])
+        F[1:] = w[4:]
+        e = torch.lerp(w[0:2], w[2:4], fx, out=f.new_empty(2, w.shape[1]))
+        torch.lerp(e[0], e[1], fy, out=F[0])
+        F = F.view(C, *shape)
+        return V, F

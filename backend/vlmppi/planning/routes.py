@@ -39,8 +39,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy import ndimage
-from scipy.spatial import cKDTree
 
 from ..modes import BY_KEY
 from ..world.esdf import Esdf
@@ -160,6 +158,8 @@ def _fill(T: np.ndarray, voxel: float) -> np.ndarray:
     bad = ~np.isfinite(T)
     if not bad.any():
         return T
+    from scipy import ndimage  # building only: routes from the cache load without scipy
+
     dist, ind = ndimage.distance_transform_edt(bad, return_indices=True)
     return np.where(bad, T[tuple(ind)] + _SLOPE * voxel * dist, T)
 
@@ -245,6 +245,8 @@ def route_frame(points: np.ndarray, esdf: Esdf) -> np.ndarray:
     slope = np.clip(d[:, 2] / dh, -3.0, 3.0)
     x, y, _ = _axes(esdf)
     X, Y = np.meshgrid(x, y, indexing="ij")
+    from scipy.spatial import cKDTree
+
     _, i = cKDTree(q[:, :2]).query(np.stack([X.ravel(), Y.ravel()], axis=1))
     i = i.reshape(X.shape)
     e = hx[i] * (Y - q[i, 1]) - hy[i] * (X - q[i, 0])
@@ -331,6 +333,8 @@ def build_mode_route(
         ij = np.round((resample(pts, 0.5 * esdf.voxel) - esdf.origin) / esdf.voxel).astype(int)
         ij = np.clip(ij, 0, np.array(esdf.grid.shape) - 1)
         on_route[ij[:, 0], ij[:, 1], ij[:, 2]] = True
+        from scipy import ndimage
+
         tube = ndimage.distance_transform_edt(~on_route) * esdf.voxel
         T2 = _cost_to_go(
             esdf, mission.goal, gap >= margin, density + rc.w_tube * np.maximum(tube - rc.tube_m, 0.0) ** 2

@@ -126,6 +126,8 @@ class Esdf:
 
     def lookup(self, i0: torch.Tensor, f: torch.Tensor, cell: torch.Tensor, shape) -> torch.Tensor:
         """The trilinear signed distance from ``locate``'s cells."""
+        import torch
+
         v = self._t_cells.index_select(0, cell).T  # (8, M), corners [x][y][z]
         # the lerps run corner-major into a contiguous (4, M): left to itself torch would keep the
         # gather's (M, 8) layout, whose rows of four cost 2.5x as much (88 us vs 35 us at 6x128x32)

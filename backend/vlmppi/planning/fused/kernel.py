@@ -129,7 +129,7 @@ def score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame
     step_len, d = np.empty(N, f32), np.empty(N, f32)
     fr = np.empty((10, N), f32)
     crashed, S = np.zeros(N, f32), np.zeros(N, f32)
-    kr = k if routed else 0
+    kr = np.int64(k) if routed else np.int64(0)  # k is unsigned under prange
     Vk, Ek, Mk = Vt[kr], Et[kr], Mt[kr]
     for h in range(H):
         m = (mean[0, k, h], mean[1, k, h], mean[2, k, h], mean[3, k, h])

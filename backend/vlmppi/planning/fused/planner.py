@@ -17,6 +17,20 @@ from ...modes import MODES
 from ..result import PlanResult, heading_to_goal
 from . import kernel, noise, tables
 
+_SHARED: list = []  # the kernel's route tables last built: the planner and the query planner of a flight share them
+
+
+def kernel_route_tables(routes) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """tables.route_tables of these routes, shared with any planner that already built them."""
+    for rs, tabs in _SHARED:
+        if len(rs) == len(routes) and all(a is b for a, b in zip(rs, routes)):
+            return tabs
+    tabs = tables.route_tables(routes)
+    _SHARED.insert(0, (list(routes), tabs))
+    del _SHARED[2:]
+    return tabs
+
+
 f32 = np.float32
 
 
@@ -74,6 +88,9 @@ class FusedEnsemble:
         self._w = np.empty((K, N), dtype=f32)
         self._last_time: float | None = None
         self._shift_s: float | None = None
+        self.route_tables = None  # route_tables.RouteFields: each mode's route and cost-to-go (planning/routes.py)
+        self._no_routes = tuple(np.zeros((1, 1), f32) for _ in range(3))  # the kernel's arguments when not routed
+        self._route_arrays = self._no_routes
         self.refresh_mode_params()
         self._warm_up()
 
@@ -87,30 +104,57 @@ class FusedEnsemble:
     # --- parameters --------------------------------------------------------------------------------
 
     def mode_cfg(self, index: int):
-        return getattr(self.modes_cfg, MODES[index].key)
+        return self.modes_cfg.params(MODES[index].key)
 
     def refresh_mode_params(self) -> None:
         """Re-read the per-mode settings into the kernel's tables (call after changing ``modes_cfg``)."""
         K, H = self.K, self.H
+        unknown = [MODES[i].key for i in self.modes if not tables.knows(MODES[i])]
+        if unknown:
+            raise FusedUnsupported(f"mode {unknown[0]!r} has its own guide cost (a plug-in)")
+        mcs = [self.mode_cfg(i) for i in self.modes]
+        self._refresh_routes()
+        routed = self.route_tables is not None
         coef = np.zeros((K, tables.N_COEF))
         per_step = np.zeros((K, tables.N_STEP, H))
         bias = np.zeros((4, K))
         w_margin = self.cfg.collision.w_margin
         nl, nt = np.asarray(self.mission.n_long, float), np.asarray(self.mission.n_lat, float)
-        for k, i in enumerate(self.modes):
-            key, mc = MODES[i].key, self.mode_cfg(i)
-            rows = tables.mode_coefficients(
-                key, mc, mc.v_max_mps, w_margin if mc.nominal_margin else 0.0, self.t.astype(np.float64), H * self.dt
-            )
-            if rows is None:
-                raise FusedUnsupported(f"mode {key!r} has no fused guide")
+        t64 = self.t.astype(np.float64)
+        for k, (i, mc) in enumerate(zip(self.modes, mcs)):
+            margin = w_margin if mc.nominal_margin else 0.0
+            rows = tables.mode_coefficients(MODES[i], mc, mc.v_max_mps, margin, t64, H * self.dt, routed)
             coef[k], per_step[k] = rows
             bl, bt, bz, br = mc.bias  # eq. 11: mu_bias in the mission frame -> world
             a = bl * nl + bt * nt + np.array([0.0, 0.0, bz])
             bias[:, k] = [a[0], a[1], a[2], br]
         self.coef, self.per_step = coef.astype(f32), per_step.astype(f32)
-        decay = self.cfg.bias_gamma ** np.arange(H, dtype=np.float64)
-        self.bias = (bias[:, :, None] * decay).astype(f32)  # (4, K, H)
+        self._decay = self.cfg.bias_gamma ** np.arange(H, dtype=np.float64)
+        self.bias = (bias[:, :, None] * self._decay).astype(f32)  # (4, K, H)
+        self._bias_mission = np.array([mc.bias for mc in mcs], dtype=np.float64)  # (K, 4), rotated per step
+
+    def _refresh_routes(self) -> None:
+        """Each mode's route and cost-to-go (planning/routes.py, cached), as MppiEnsemble._refresh_routes."""
+        if not self.cfg.routes.enabled:
+            self.route_tables, self._route_arrays = None, self._no_routes
+            return
+        from ..route_tables import RouteFields
+        from ..routes import mode_routes
+
+        keys = [MODES[i].key for i in self.modes]
+        routes = mode_routes(self.cfg, self.modes_cfg, self.esdf, self.mission, self.radius, keys)
+        if self.route_tables is None or any(a is not b for a, b in zip(self.route_tables.routes, routes)):
+            self.route_tables = RouteFields(routes, self.esdf)
+            self._route_arrays = kernel_route_tables(routes)
+
+    def _route_bias(self, p0: np.ndarray) -> None:
+        """eq. 11's mu_bias in each mode's route frame at the drone (MppiEnsemble._route_bias)."""
+        fr = self.route_tables.frames_np(p0)  # (K, C)
+        n = np.maximum(np.hypot(fr[:, 2], fr[:, 3]), 1e-9)
+        hx, hy = fr[:, 2] / n, fr[:, 3] / n
+        b = self._bias_mission
+        world = np.stack([b[:, 0] * hx - b[:, 1] * hy, b[:, 0] * hy + b[:, 1] * hx, b[:, 2], b[:, 3]])  # (4, K)
+        self.bias = (world[:, :, None] * self._decay).astype(f32)
 
     # --- one iteration -----------------------------------------------------------------------------
 
@@ -134,6 +178,10 @@ class FusedEnsemble:
         self.U[:] = 0.0
         self._last_time = None
 
+    def reset_mode(self, row: int) -> None:
+        """Restart one mode's nominal sequence from its bias alone (after a stall)."""
+        self.U[:, row] = 0.0
+
     def draw_noise(self) -> np.ndarray:
         """The next (4, K, H, N) standard normals of this planner's stream (sample 0 of each mode, its
         mean, ignores them)."""
@@ -152,12 +200,15 @@ class FusedEnsemble:
             self._last_time = now_s
         x64 = np.asarray(state, dtype=np.float64)
         d0 = self.esdf.distance_at(x64[0:3])
+        routed = self.route_tables is not None
+        if routed:
+            self._route_bias(x64[0:3])
         eps = self.draw_noise() if eps is None else np.ascontiguousarray(np.swapaxes(eps, 2, 3), dtype=f32)
         mean = np.add(self.U, self.bias, out=self._mean)
         S = self._S
         self._score(
             x64.astype(f32), mean, eps, self.sigma, self.u_hi, self.coef, self.per_step, self.const,
-            self._cells, self._frame, f32(d0), f32(x64[2]), S,
+            self._cells, self._frame, f32(d0), f32(x64[2]), routed, *self._route_arrays, S,
         )  # fmt: skip
         cost = S[:, 0].astype(np.float64)
         inv_temperature, eta = f32(1.0 / self.cfg.temperature), f32(self.cfg.step_size)
@@ -169,12 +220,27 @@ class FusedEnsemble:
             self.U, self.bias, self._u_hi64, x64, self.dt, self._grid, self._origin, 1.0 / self.esdf.voxel,
             self._hi, self.radius, d0, self.cfg.collision.feasible_clearance_m, states, min_gap, feasible,
         )  # fmt: skip
-        return PlanResult(
+        to_go, progress = self._progress(states)
+        out = PlanResult(
             modes=list(self.modes),
             states=states,
             times=self._times,
             feasible=feasible,
             min_gap=min_gap,
             cost=cost,
-            compute_ms=(time.perf_counter() - t0) * 1e3,
+            compute_ms=0.0,
+            cost_to_go=to_go,
+            progress=progress,
         )
+        out.compute_ms = (time.perf_counter() - t0) * 1e3
+        return out
+
+    def _progress(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Each mode's cost-to-go at the planned-from state and its decrease along its optimal trajectory
+        (MppiEnsemble._progress)."""
+        rt = self.route_tables
+        if rt is None:
+            dist = np.linalg.norm(states[:, [0, -1], 0:3] - self.mission.goal, axis=-1)
+            return dist[:, 0], dist[:, 0] - dist[:, 1]
+        v = rt.values_np(states[:, [0, -1], 0:3])
+        return v[:, 0], v[:, 0] - v[:, 1]
