@@ -147,7 +147,9 @@ def test_each_term_matches_the_reference(settings, apartment, apartment_esdf, be
         assert (e_line - r.e_lat).abs().max() > 0.3
 
 
-def test_a_plugin_mode_runs_on_the_torch_reference_and_says_so_once(settings, apartment, apartment_esdf, caplog):
+def test_a_plugin_mode_runs_on_the_torch_reference_and_says_so_once(
+    settings, apartment, apartment_esdf, caplog, tmp_path
+):
     """examples/custom_mode.py's low_fly brings its own guide cost: the kernel has no row for it, so a
     planner with it runs the torch reference (every mode of it), logs why once, and says so in its
     ``fallback_reason`` (the flight's telemetry shows it); without it the fused step runs."""
@@ -173,7 +175,17 @@ def test_a_plugin_mode_runs_on_the_torch_reference_and_says_so_once(settings, ap
         assert len(said) == 1 and "low_fly" in said[0], said
         paper_only = backend.make_ensemble(settings.planning, settings.modes, apartment_esdf, m, r, modes=[0, 4])
         assert type(paper_only) is FusedEnsemble
-    assert type(backend.make_ensemble(settings.planning, settings.modes, apartment_esdf, m, r)) is FusedEnsemble
+        # a flight with the plug-in: its telemetry (here read back from its record) names the fallback
+        from vlmppi.runtime.flight import fly_mode
+        from vlmppi.runtime.records import read_record
+
+        s = settings.model_copy(deep=True)
+        s.mission.timeout_s = 0.3
+        fly_mode(s, apartment, low_fly.index, esdf=apartment_esdf, record=tmp_path / "low_fly.mcap")
+        tel = [msg for _, msg in read_record(tmp_path / "low_fly.mcap", {"/telemetry"}).messages["/telemetry"]]
+        assert tel and all(t["planner_backend"] == "torch" and "low_fly" in t["planner_fallback"] for t in tel)
+    fused = backend.make_ensemble(settings.planning, settings.modes, apartment_esdf, m, r)
+    assert type(fused) is FusedEnsemble and fused.backend == "fused"
 
 
 def _random_nominal(ens, fu, g):

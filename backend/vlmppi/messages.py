@@ -109,6 +109,12 @@ class FlightTelemetry(BaseModel):
     clearance_m: float = Field(description="ESDF distance minus the drone's radius")
     instruction: str | None = None
     planner_ms: float = Field(0.0, description="compute time of the last MPPI step")
+    planner_backend: Literal["fused", "torch"] | None = Field(
+        None, description="the planner's step: the fused CPU kernel or the torch reference (planning.backend)"
+    )
+    planner_fallback: str | None = Field(
+        None, description="why the torch reference runs although planning.backend is fused (a plug-in mode, CUDA)"
+    )
     selector: SelectorTelemetry | None = Field(None, description="absent when the flight has no selector (fly --mode)")
     stalled: list[str] = Field([], description="keys of the modes the progress watch holds stalled")
     recovering: str | None = Field(None, description="the flown mode while it descends its cost-to-go after a stall")

@@ -394,6 +394,8 @@ class MissionLoop:
             clearance_m=round(self.esdf.distance_at(st.p) - self.settings.vehicle.radius_m, 4),
             instruction=g.instruction if g is not None else None,
             planner_ms=round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
+            planner_backend=getattr(self.planner, "backend", None),
+            planner_fallback=getattr(self.planner, "fallback_reason", None),
             selector=selector,
             stalled=[MODES[k].key for k, bad in zip(self.planner.modes, self.watch.stalled) if bad],
             recovering=None if self.recovery is None else MODES[self.planner.modes[self.recovery["row"]]].key,
