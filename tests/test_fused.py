@@ -318,3 +318,33 @@ def test_fused_step_on_two_threads_equals_one(settings, apartment, apartment_esd
             res = fu.step(x, now_s=0.05 * i)
         out.append((res.states, fu.U.copy()))
     assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+
+
+def test_each_modes_candidate_keeps_its_side_on_every_seed(settings, apartment, apartment_esdf):
+    """Why a language flight once failed with the fused step (trial 2, "keep to the right"): planned on the
+    straight line, aggressive (eq. 10 has no lateral term) passes the apartment's first obstacle left or
+    right as its samples fall, and with the fused noise of the query planner's seed 7921 it went right,
+    further right than right_hug's own candidate, so the selector judged right_hug not the best at
+    keeping right. Not a difference of the two steps (the step is pinned to the reference above), a
+    homotopy chosen by the noise; each mode's route (planning/routes.py) fixes its side once, and the
+    fused step follows it: the candidates the selector sees, over many seeds, keep every mode's side."""
+    from vlmppi.grounding.selectors.base import Candidates
+    from vlmppi.grounding.selectors.offline import _adequate, geometry_features
+
+    m, r = apartment.mission, settings.vehicle.radius_m
+    assert settings.planning.routes.enabled  # the default
+    x = np.concatenate([m.start, [0.0, 0.0, 0.0, np.arctan2(m.n_long[1], m.n_long[0])]])
+    sides = []
+    for seed in range(7919, 7919 + 16):
+        qp = FusedEnsemble(settings.planning, settings.modes, apartment_esdf, m, r, seed=seed)
+        for _ in range(settings.grounding.query_iterations):  # as MissionLoop._query
+            c = qp.step(x)
+        cand = Candidates(
+            states=c.states, feasible=c.feasible, min_gap=c.min_gap, mission_start=m.start, n_lat=m.n_lat,
+            n_long=m.n_long, notes={},
+        )  # fmt: skip
+        f = geometry_features(cand)
+        for key, row in (("right_hug", 3), ("left_hug", 2)):  # the selector's own rule: near enough the best
+            assert _adequate(key, f[key], row, int(f[key].argmax())), (seed, key, f[key])
+        sides.append(np.sign(f["left_hug"][[0, 5]]))  # shortest and aggressive: the side their routes take
+    assert (np.array(sides) == sides[0]).all(), sides
