@@ -187,6 +187,7 @@ def main() -> None:
     args = ap.parse_args()
     torch.set_num_threads(1)
     s = Settings()
+    s.planning.routes.enabled = False  # the Warp port is of the straight-line step (before planning/routes.py)
     scene = load_scene("apartment", s.world.scenes_dir)
     esdf = world_for(scene, s)
     r = s.vehicle.radius_m
@@ -206,7 +207,7 @@ def main() -> None:
 
     S_nb = np.empty((K, N), f32)
     nb_args = (x.astype(f32), mean, eps, fu.sigma, fu.u_hi, fu.coef, fu.per_step, fu.const, fu._cells, fu._frame)
-    nb_args = (*nb_args, d0, z_now, S_nb)
+    nb_args = (*nb_args, d0, z_now, False, *fu._no_routes, S_nb)
     out["numba_us"] = round(_median_us(lambda: kernel.score(*nb_args), args.iterations), 1)
 
     wp.init()

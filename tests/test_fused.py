@@ -111,7 +111,7 @@ def test_each_term_matches_the_reference(settings, apartment, apartment_esdf, be
     f32 = np.float32
     kernel.score_terms(
         *(np.ascontiguousarray(a.numpy()) for a in (p, v, yaw, u, r.d, steps)),
-        f32(ens._d0), f32(z_now), fu.coef, fu.per_step, fu.const, fu._frame, routed, *fu._route_arrays, out,
+        f32(ens._d0), f32(z_now), fu.coef, fu.per_step, fu.const, fu._cells, fu._frame, routed, *fu._route_arrays, out,
     )  # fmt: skip
     assert r.d.min() < ens.radius < r.d.max(), "the batch should hold both free and crashed samples"
     close = lambda a, b, tol=1e-4: np.testing.assert_allclose(a, b.numpy(), rtol=tol, atol=tol)  # noqa: E731

@@ -79,9 +79,10 @@ def _fly(job) -> dict:
 
 
 def _threads(n: int) -> None:
-    if n:
-        import torch
-
+    """Torch's threads in a worker, if torch is loaded at all (the fused planner needs none; a torch
+    planner sets its own from planning.threads)."""
+    torch = sys.modules.get("torch")
+    if n and torch is not None:
         torch.set_num_threads(n)
 
 

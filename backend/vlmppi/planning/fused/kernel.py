@@ -61,23 +61,19 @@ def _rollout_step(px, py, pz, vx, vy, vz, yaw, step_len, e0, e1, e2, e3, m, sigm
 
 
 @numba.njit(**_opts)
-def _esdf_step(px, py, pz, grid, frame, d):
-    """The ESDF at every sample's position (its own loop: LLVM does not vectorise the gathers, and
-    they would keep the rest scalar)."""
-    for n in range(px.shape[0]):
-        d[n] = terms.esdf_distance(px[n], py[n], pz[n], grid, frame)
-
-
-@numba.njit(**_opts)
-def _frame_step(px, py, pz, routed, Vk, Ek, Mk, frame, cst, fr):
-    """The frame every guide reads, at every sample's position, into the rows of ``fr`` (10, N) in
-    terms.line_frame's order: the mode's route (gathers, their own loop) or the straight line
-    (arithmetic: vectorises)."""
+def _lookup_step(px, py, pz, routed, grid, Vk, Ek, Mk, frame, cst, d, fr):
+    """The ESDF at every sample's position into d, and the frame every guide reads into the rows of
+    ``fr`` (10, N) in terms.line_frame's order. Routed: one gather loop (the ESDF, the mode's cost-to-go
+    and route frame from one cell index). On the line: the ESDF's gathers in their own loop (LLVM does
+    not vectorise gathers, and they would keep the rest scalar), then the line's frame, which vectorises."""
     if routed:
         for n in range(px.shape[0]):
-            q = terms.route_frame(px[n], py[n], pz[n], Vk, Ek, Mk, frame, cst)
-            fr[0, n], fr[1, n], fr[2, n], fr[3, n], fr[4, n], fr[5, n], fr[6, n], fr[7, n], fr[8, n], fr[9, n] = q
+            q = terms.route_frame(px[n], py[n], pz[n], grid, Vk, Ek, Mk, frame, cst)
+            d[n], fr[0, n], fr[1, n], fr[2, n], fr[3, n], fr[4, n], fr[5, n], fr[6, n], fr[7, n], fr[8, n], \
+                fr[9, n] = q  # fmt: skip
     else:
+        for n in range(px.shape[0]):
+            d[n] = terms.esdf_distance(px[n], py[n], pz[n], grid, frame)
         for n in range(px.shape[0]):
             q = terms.line_frame(px[n], py[n], pz[n], cst)
             fr[0, n], fr[1, n], fr[2, n], fr[3, n], fr[4, n], fr[5, n], fr[6, n], fr[7, n], fr[8, n], fr[9, n] = q
@@ -135,8 +131,7 @@ def score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame
         m = (mean[0, k, h], mean[1, k, h], mean[2, k, h], mean[3, k, h])
         e0, e1, e2, e3 = eps[0, k, h], eps[1, k, h], eps[2, k, h], eps[3, k, h]
         _rollout_step(px, py, pz, vx, vy, vz, yaw, step_len, e0, e1, e2, e3, m, sigma, u_hi, dt)
-        _esdf_step(px, py, pz, grid, frame, d)
-        _frame_step(px, py, pz, routed, Vk, Ek, Mk, frame, cst, fr)
+        _lookup_step(px, py, pz, routed, grid, Vk, Ek, Mk, frame, cst, d, fr)
         step_w = (per_step[k, 0, h], per_step[k, 1, h], per_step[k, 2, h])
         terminal = cst[T.C_W_TERMINAL] if h == H - 1 else f32(0.0)
         _cost_step(vx, vy, vz, pz, yaw, step_len, d, fr, d_prev, crashed, S, e0, e1, e2, e3, m, sigma, u_hi, cf,
@@ -246,7 +241,7 @@ def optimal(U, bias, u_hi, x0, dt, grid, origin, inv_voxel, hi, radius, d0, clea
 
 
 @numba.njit(**_opts)
-def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, frame, routed, Vt, Et, Mt, out):
+def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, grid, frame, routed, Vt, Et, Mt, out):
     """For tests: every term of terms.py on given states (the reference's layout: p, v (3, K, N, H),
     yaw, d, step_len (K, N, H), u (4, K, N, H)) into out (14, K, N, H): nav (with the terminal term),
     collision, control, guide (lifted, before the fade), ||e_lat||^2, hug, clearance reward, altitude,
@@ -268,7 +263,7 @@ def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, fra
                 gap = dd - radius
                 t = f32(h + 1) * dt
                 if routed:
-                    q = terms.route_frame(x, y, z, Vt[kr], Et[kr], Mt[kr], frame, cst)
+                    q = terms.route_frame(x, y, z, grid, Vt[kr], Et[kr], Mt[kr], frame, cst)[1:]
                 else:
                     q = terms.line_frame(x, y, z, cst)
                 dist, e0, z_axis, lx, ly, gx, gy, gz, inv_g, dist_h = q
@@ -299,3 +294,52 @@ def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, fra
                 out[8, k, n, h] = v_goal
                 out[9, k, n, h] = terms.soft_margin(gap, c[T.W_SOFT], c[T.EPS_LOOSE])
                 out[10, k, n, h], out[11, k, n, h], out[12, k, n, h], out[13, k, n, h] = phi, e_lat, v_long, dist
+
+
+@numba.njit(cache=True, error_model="numpy", nogil=True)
+def route_bias(frames, origin, voxel, p, bias_mission, decay, out):
+    """eq. 11's mu_bias of every mode in its route's frame at the drone's position p, decayed over the
+    horizon, into out (4, K, H) (MppiEnsemble._route_bias: the route frame's tangent, bilinear in
+    float64, as RouteFields.frames_np). frames (K, nx, ny, C) float32, bias_mission (K, 4)."""
+    K, nx, ny = frames.shape[0], frames.shape[1], frames.shape[2]
+    ix = min(max((p[0] - origin[0]) / voxel, 0.0), nx - 1 - 1e-6)
+    iy = min(max((p[1] - origin[1]) / voxel, 0.0), ny - 1 - 1e-6)
+    i, j = int(ix), int(iy)
+    tx, ty = ix - i, iy - j
+    for k in range(K):
+        h2 = np.empty(2)
+        for c in range(2):
+            a = float(frames[k, i, j, 2 + c]) * (1 - ty) + float(frames[k, i, j + 1, 2 + c]) * ty
+            b = float(frames[k, i + 1, j, 2 + c]) * (1 - ty) + float(frames[k, i + 1, j + 1, 2 + c]) * ty
+            h2[c] = a * (1 - tx) + b * tx
+        n = max(math.hypot(h2[0], h2[1]), 1e-9)
+        hx, hy = h2[0] / n, h2[1] / n
+        bl, bt, bz, br = bias_mission[k, 0], bias_mission[k, 1], bias_mission[k, 2], bias_mission[k, 3]
+        world = (bl * hx - bt * hy, bl * hy + bt * hx, bz, br)
+        for h in range(decay.shape[0]):
+            for c in range(4):
+                out[c, k, h] = world[c] * decay[h]
+
+
+@numba.njit(cache=True, error_model="numpy", nogil=True)
+def route_values(V, shape, origin, voxel, states, out):
+    """Each mode's cost-to-go at the first and last state of its optimal trajectory, into out (K, 2)
+    (MppiEnsemble._progress, as RouteFields.values_np: trilinear in float64). V is tables.route_tables'
+    (K, padded grid) float32, shape the unpadded grid's (nx, ny, nz)."""
+    K, last = states.shape[0], states.shape[1] - 1
+    sy, sx = shape[2] + 1, (shape[1] + 1) * (shape[2] + 1)  # the padded grid's strides
+    for k in range(K):
+        for col in range(2):
+            s = 0 if col == 0 else last
+            idx = np.empty(3)
+            for c in range(3):
+                idx[c] = min(max((states[k, s, c] - origin[c]) / voxel, 0.0), shape[c] - 1 - 1e-6)
+            i, j, m = int(idx[0]), int(idx[1]), int(idx[2])
+            fx, fy, fz = idx[0] - i, idx[1] - j, idx[2] - m
+            acc = 0.0
+            for dx in range(2):
+                for dy in range(2):
+                    for dz in range(2):
+                        w = (fx if dx else 1 - fx) * (fy if dy else 1 - fy) * (fz if dz else 1 - fz)
+                        acc = acc + w * float(V[k, (i + dx) * sx + (j + dy) * sy + m + dz])
+            out[k, col] = acc

@@ -81,6 +81,7 @@ class FusedEnsemble:
         self._grid = np.asarray(esdf.grid, dtype=np.float32)
         self._origin = np.asarray(esdf.origin, dtype=np.float64)
         self._hi = np.asarray(esdf.shape - 1 - 1e-4, dtype=np.float64)
+        self._grid_shape = np.asarray(esdf.grid.shape, dtype=np.int64)
         self.U = np.zeros((4, K, H), dtype=f32)  # learned on top of the bias
         self._mean = np.empty((4, K, H), dtype=f32)
         self._eps = np.empty((4, K, H, N), dtype=f32)
@@ -130,7 +131,7 @@ class FusedEnsemble:
             bias[:, k] = [a[0], a[1], a[2], br]
         self.coef, self.per_step = coef.astype(f32), per_step.astype(f32)
         self._decay = self.cfg.bias_gamma ** np.arange(H, dtype=np.float64)
-        self.bias = (bias[:, :, None] * self._decay).astype(f32)  # (4, K, H)
+        self.bias = np.ascontiguousarray(bias[:, :, None] * self._decay, dtype=f32)  # (4, K, H)
         self._bias_mission = np.array([mc.bias for mc in mcs], dtype=np.float64)  # (K, 4), rotated per step
 
     def _refresh_routes(self) -> None:
@@ -146,15 +147,13 @@ class FusedEnsemble:
         if self.route_tables is None or any(a is not b for a, b in zip(self.route_tables.routes, routes)):
             self.route_tables = RouteFields(routes, self.esdf)
             self._route_arrays = kernel_route_tables(routes)
+            self._frames = np.ascontiguousarray(np.stack([r.frame for r in routes]), dtype=f32)
 
     def _route_bias(self, p0: np.ndarray) -> None:
-        """eq. 11's mu_bias in each mode's route frame at the drone (MppiEnsemble._route_bias)."""
-        fr = self.route_tables.frames_np(p0)  # (K, C)
-        n = np.maximum(np.hypot(fr[:, 2], fr[:, 3]), 1e-9)
-        hx, hy = fr[:, 2] / n, fr[:, 3] / n
-        b = self._bias_mission
-        world = np.stack([b[:, 0] * hx - b[:, 1] * hy, b[:, 0] * hy + b[:, 1] * hx, b[:, 2], b[:, 3]])  # (4, K)
-        self.bias = (world[:, :, None] * self._decay).astype(f32)
+        """eq. 11's mu_bias in each mode's route frame at the drone (MppiEnsemble._route_bias), compiled:
+        in numpy it cost a tenth of the step."""
+        kernel.route_bias(self._frames, self.esdf.origin, float(self.esdf.voxel), p0, self._bias_mission, self._decay,
+                          self.bias)  # fmt: skip
 
     # --- one iteration -----------------------------------------------------------------------------
 
@@ -242,5 +241,8 @@ class FusedEnsemble:
         if rt is None:
             dist = np.linalg.norm(states[:, [0, -1], 0:3] - self.mission.goal, axis=-1)
             return dist[:, 0], dist[:, 0] - dist[:, 1]
-        v = rt.values_np(states[:, [0, -1], 0:3])
+        v = np.empty((self.K, 2))
+        kernel.route_values(
+            self._route_arrays[0], self._grid_shape, self.esdf.origin, float(self.esdf.voxel), states, v
+        )
         return v[:, 0], v[:, 0] - v[:, 1]

@@ -92,17 +92,19 @@ def line_frame(px, py, pz, cst):
 
 
 @jit
-def route_frame(px, py, pz, V, E, M, frame, cst):
-    """The frame of a mode's route (MppiEnsemble._score's routed branch, route_tables.RouteTables'
-    lookup): J_nav's distance is the cost-to-go V (trilinear on the ESDF's cells), e0 the route's e_lat
-    (bilinear), z_axis the route's altitude, (lx, ly) its horizontal tangent, v_goal the speed along the
-    route's 3D direction (hx, hy, slope) / sqrt(1 + slope^2) (cell means). V, E, M are the mode's rows
-    of tables.route_tables. Same return as line_frame."""
+def route_frame(px, py, pz, grid, V, E, M, frame, cst):
+    """The ESDF's distance and the frame of a mode's route at one point (MppiEnsemble._score's routed
+    branch, route_tables.RouteTables' lookup), from one cell index: J_nav's distance is the cost-to-go V
+    (trilinear on the ESDF's cells), e0 the route's e_lat (bilinear), z_axis the route's altitude,
+    (lx, ly) its horizontal tangent, v_goal the speed along the route's 3D direction (hx, hy, slope) /
+    sqrt(1 + slope^2) (cell means). V, E, M are the mode's rows of tables.route_tables. Returns d, then
+    line_frame's values."""
     ix = min(max((px - frame[0]) * frame[3], f32(0.0)), frame[4])
     iy = min(max((py - frame[1]) * frame[3], f32(0.0)), frame[5])
     iz = min(max((pz - frame[2]) * frame[3], f32(0.0)), frame[6])
     i, j, k = np.int32(ix), np.int32(iy), np.int32(iz)
     fx, fy, fz = ix - f32(i), iy - f32(j), iz - f32(k)
+    d = trilinear(grid, i, j, k, fx, fy, fz, frame)
     dist = trilinear(V, i, j, k, fx, fy, fz, frame)
     s2 = np.int32(frame[9])  # the padded horizontal grid's x stride
     r2 = i * s2 + j
@@ -114,7 +116,7 @@ def route_frame(px, py, pz, V, E, M, frame, cst):
     gx, gy = cst[T.C_GOAL_X] - px, cst[T.C_GOAL_Y] - py
     dist_h = math.sqrt(gx * gx + gy * gy)
     inv_g = f32(1.0) / math.sqrt(f32(1.0) + slope * slope)
-    return dist, e0, z_axis, hx, hy, hx, hy, slope, inv_g, dist_h
+    return d, dist, e0, z_axis, hx, hy, hx, hy, slope, inv_g, dist_h
 
 
 @jit
