@@ -10,6 +10,7 @@ loop waits for a slow answer rather than run past it), so a headless run behaves
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -205,13 +206,12 @@ class GroundingScheduler:
 def _one_torch_thread() -> None:
     """A thread that runs torch (the offline selector's encoder) gets an OpenMP team of its own; with
     two threads it spins against the planner's team for the rest of the process (measured here:
-    the planner's step went from 3.7 ms to 11 ms). One thread for the selector keeps the planner's two."""
-    try:
-        import torch
-
+    the planner's step went from 3.7 ms to 11 ms). One thread for the selector keeps the planner's two.
+    Only where torch is loaded already (the offline selector's encoder loads it): importing it here
+    would cost a network selector, next to the fused planner, seconds of its first answer."""
+    torch = sys.modules.get("torch")
+    if torch is not None:
         torch.set_num_threads(1)
-    except ImportError:
-        pass
 
 
 def _wait(fut: Future, timeout: float) -> None:
