@@ -57,6 +57,10 @@ planning:
   yaw_rate_max_rps: 1.5
   # gamma of eq. 11
   bias_gamma: 0.85
+  # steps of the local fit that smooths each nominal sequence after its update; 0 = off (off by default: the campaigns and tables were measured without it; 9 straightens the candidates)
+  smoothing_window: 0
+  # degree of that local polynomial fit (2 keeps a climb or a descent)
+  smoothing_order: 2
   # compute threads of the planner and the selector's encoder (torch, numba) per process; 1 lets concurrent vlmppi processes share the cores; 0 = the libraries' own choice
   threads: 1
   nav:
@@ -243,6 +247,8 @@ camera:
   shadows: false
   # overlay polyline width
   line_width_px: 4
+  # hide candidates behind nearer surfaces on the selector's image (one depth render per query; the console's live stream draws them unhidden)
+  occlusion: true
   # a streamed frame older than this is stale: the selector is not asked on it
   max_age_s: 1.0
 grounding:

@@ -42,10 +42,11 @@ def bent_room(tmp_path_factory):
     return s, scene, world_for(scene, s)
 
 
-def _planning(settings, routed: bool):
-    return settings.planning.model_copy(
-        update={"routes": settings.planning.routes.model_copy(update={"enabled": routed})}
-    )
+def _planning(settings, routed: bool, smoothing_window: int | None = None):
+    update = {"routes": settings.planning.routes.model_copy(update={"enabled": routed})}
+    if smoothing_window is not None:
+        update["smoothing_window"] = smoothing_window
+    return settings.planning.model_copy(update=update)
 
 
 def _world(which, settings, apartment, apartment_esdf, bent_room, goal_z=1.0):
@@ -195,25 +196,31 @@ def _random_nominal(ens, fu, g):
 
 
 @pytest.mark.parametrize(
-    "where,routed,modes,N,H,goal_z",
+    "where,routed,modes,N,H,goal_z,smoothing",
     [
-        ("apartment", False, None, 128, 32, 1.0),
-        ("apartment", False, [3, 0, 5], 64, 20, 1.4),
-        ("apartment", True, None, 128, 32, 1.0),
-        ("apartment", True, [4, 1], 48, 40, 0.8),
-        ("bent_room", True, None, 128, 32, None),
-        ("bent_room", True, [2], 32, 16, None),
+        ("apartment", False, None, 128, 32, 1.0, None),
+        ("apartment", False, [3, 0, 5], 64, 20, 1.4, None),
+        ("apartment", True, None, 128, 32, 1.0, None),
+        ("apartment", True, [4, 1], 48, 40, 0.8, None),
+        ("bent_room", True, None, 128, 32, None, None),
+        ("bent_room", True, [2], 32, 16, None, None),
+        ("apartment", True, None, 128, 32, 1.0, 9),  # planning/smoothing.py after the update
+        ("bent_room", True, [5, 3], 64, 32, None, 9),
+        ("apartment", False, [0], 32, 20, 1.2, 5),
     ],
 )
 def test_fused_step_matches_the_reference_on_the_same_samples(
-    settings, apartment, apartment_esdf, bent_room, where, routed, modes, N, H, goal_z
+    settings, apartment, apartment_esdf, bent_room, where, routed, modes, N, H, goal_z, smoothing
 ):
-    """Random states and nominal sequences, the same samples in both, routed or on the line: the cost of
-    each mode's mean, the updated nominal (eq. 3-4, with the bias in the route's frame when routed), the
-    optimal trajectories and their feasibility, and the progress watch's inputs (each mode's cost-to-go
-    and its gain over the horizon) agree."""
+    """Random states and nominal sequences, the same samples in both, routed or on the line, with the
+    nominal's smoothing or without: the cost of each mode's mean, the updated (and smoothed) nominal
+    (eq. 3-4, with the bias in the route's frame when routed), the optimal trajectories and their
+    feasibility, and the progress watch's inputs (each mode's cost-to-go and its gain over the
+    horizon) agree."""
     s, esdf, m = _world(where, settings, apartment, apartment_esdf, bent_room, goal_z or 1.0)
-    cfg = _planning(s, routed)
+    cfg = _planning(s, routed, smoothing)
+    if smoothing:  # the case would prove nothing if the smoother were the identity
+        assert FusedEnsemble(cfg, s.modes, esdf, m, 0.16, modes=modes, num_samples=N, horizon=H)._smooth_T is not None
     r = s.vehicle.radius_m
     kw = dict(modes=modes, num_samples=N, horizon=H)
     ens = MppiEnsemble(cfg, s.modes, esdf, m, r, **kw)
@@ -329,7 +336,7 @@ def test_each_modes_candidate_keeps_its_side_on_every_seed(settings, apartment, 
     homotopy chosen by the noise; each mode's route (planning/routes.py) fixes its side once, and the
     fused step follows it: the candidates the selector sees, over many seeds, keep every mode's side."""
     from vlmppi.grounding.selectors.base import Candidates
-    from vlmppi.grounding.selectors.offline import _adequate, geometry_features
+    from vlmppi.grounding.selectors.geometry import aspect_features, falls_short
 
     m, r = apartment.mission, settings.vehicle.radius_m
     assert settings.planning.routes.enabled  # the default
@@ -343,8 +350,8 @@ def test_each_modes_candidate_keeps_its_side_on_every_seed(settings, apartment, 
             states=c.states, feasible=c.feasible, min_gap=c.min_gap, mission_start=m.start, n_lat=m.n_lat,
             n_long=m.n_long, notes={},
         )  # fmt: skip
-        f = geometry_features(cand)
-        for key, row in (("right_hug", 3), ("left_hug", 2)):  # the selector's own rule: near enough the best
-            assert _adequate(key, f[key], row, int(f[key].argmax())), (seed, key, f[key])
-        sides.append(np.sign(f["left_hug"][[0, 5]]))  # shortest and aggressive: the side their routes take
+        side = aspect_features(cand)["side"]  # + = left
+        for sign, row in ((-1.0, 3), (1.0, 2)):  # the selector's own rule: near enough the best that way
+            assert not falls_short("side", sign * side[row], (sign * side).max()), (seed, row, side)
+        sides.append(np.sign(side[[0, 5]]))  # shortest and aggressive: the side their routes take
     assert (np.array(sides) == sides[0]).all(), sides

@@ -113,4 +113,4 @@ def test_the_selector_is_offered_the_plugin(tmp_path):
 
     with registered(PLUGIN):
         prompt = selection_prompt("stay low", list(range(7)))
-    assert "6: Low Fly (orange line)" in prompt and "<integer 0-6>" in prompt
+    assert "6: Low Fly, orange line - " in prompt and "<integer 0-6>" in prompt

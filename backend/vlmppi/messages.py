@@ -145,6 +145,11 @@ class Decision(BaseModel):
     t_applied: float | None = Field(None, description="when the answer took effect (t_query + latency)")
     predicted_state: list[float] = Field(default_factory=list, description="[p, v, yaw] the candidates start from")
     available: list[int] = Field(default_factory=list, description="mode indices offered (feasible and enabled)")
+    prompt: str = Field(
+        "",
+        description="the prompt the selector was asked (grounding/prompt.py); empty in the telemetry's "
+        "last_decision, GET /api/decisions has it",
+    )
 
 
 class SelectorQuery(BaseModel):

@@ -88,7 +88,15 @@ class Mode:
     colour: ClassVar[str]  # "#rrggbb": the overlay, the 3D view and the page use the same one
     colour_name: ClassVar[str]  # the word the prompt uses for the colour
     description: ClassVar[str]  # one line, used in the prompt
-    phrases: ClassVar[tuple[str, ...]] = ()  # ways to say the mode's intent: what the offline selector matches
+    # what the offline selector knows of a mode (grounding/selectors/offline.py reads nothing else of it):
+    # ``phrases``, reference phrasings its sentence embedding compares an instruction with (never an
+    # evaluation line: tests/test_instruction_set.py; none given: the description is used), and
+    # ``selector_hints``, the aspects of an instruction the mode serves, each with a sign and weight:
+    # side (+ left, - right), height (+ high), speed (+ fast), clearance (+ far from obstacles),
+    # directness (+ straight), wall (+ close along a wall). None: read from the description and phrases
+    # (a plug-in whose line says "flies low, close to the floor" serves height -1).
+    phrases: ClassVar[tuple[str, ...]] = ()
+    selector_hints: ClassVar[tuple[tuple[str, float], ...] | None] = None
     instructions: ClassVar[tuple[str, ...]] = ()  # natural instructions for `vlmppi eval --suite language`
     Params: ClassVar[type[ModeParams]] = ModeParams
 

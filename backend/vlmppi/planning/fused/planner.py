@@ -15,6 +15,7 @@ import numpy as np
 
 from ...modes import MODES
 from ..result import PlanResult, heading_to_goal
+from ..smoothing import control_smoother
 from . import kernel, noise, tables
 
 _SHARED: list = []  # the kernel's route tables last built: the planner and the query planner of a flight share them
@@ -83,6 +84,8 @@ class FusedEnsemble:
         self._hi = np.asarray(esdf.shape - 1 - 1e-4, dtype=np.float64)
         self._grid_shape = np.asarray(esdf.grid.shape, dtype=np.int64)
         self.U = np.zeros((4, K, H), dtype=f32)  # learned on top of the bias
+        smoother = control_smoother(H, cfg.smoothing_window, cfg.smoothing_order)
+        self._smooth_T = None if cfg.smoothing_window <= 1 else np.ascontiguousarray(smoother.T, dtype=f32)
         self._mean = np.empty((4, K, H), dtype=f32)
         self._eps = np.empty((4, K, H, N), dtype=f32)
         self._S = np.empty((K, N), dtype=f32)
@@ -212,6 +215,8 @@ class FusedEnsemble:
         cost = S[:, 0].astype(np.float64)
         inv_temperature, eta = f32(1.0 / self.cfg.temperature), f32(self.cfg.step_size)
         kernel.update(self.U, mean, eps, S, self.sigma, self.u_hi, inv_temperature, eta, self._w)
+        if self._smooth_T is not None:  # planning/smoothing.smooth_nominal: U' = (U + bias) S^T - bias
+            self.U = np.subtract((self.U + self.bias) @ self._smooth_T, self.bias, dtype=f32)
         states = np.empty((self.K, self.H + 1, 7))
         min_gap = np.empty(self.K)
         feasible = np.empty(self.K, dtype=np.bool_)
