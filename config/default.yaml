@@ -35,7 +35,9 @@ world:
   # a mesh's surfaces are sampled this densely before they are voxelised
   scan_sample_m: 0.03
 planning:
-  # torch device; 'auto' takes cuda when present
+  # fused: the compiled CPU kernel (planning/fused); torch: the reference (and the CUDA path)
+  backend: fused
+  # torch device; 'auto' takes cuda when present (then torch runs)
   device: cpu
   # N per mode
   num_samples: 128
@@ -59,8 +61,8 @@ planning:
   smoothing_window: 0
   # degree of that local polynomial fit (2 keeps a climb or a descent)
   smoothing_order: 2
-  # torch intra-op threads; 0 keeps torch's choice
-  threads: 0
+  # compute threads of the planner and the selector's encoder (torch, numba) per process; 1 lets concurrent vlmppi processes share the cores; 0 = the libraries' own choice
+  threads: 1
   nav:
     # per-step distance-to-goal weight
     w_goal: 2.0

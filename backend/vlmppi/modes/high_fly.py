@@ -7,9 +7,9 @@ descend_radius_m of the goal; alpha(t) = alpha0 alpha_decay^(t/dt) decays, eta(t
 
 from __future__ import annotations
 
-import torch
 from pydantic import Field
 
+from ..lazy import torch
 from .base import GuideContext, GuideTerms, Mode, ModeParams, RowTerm, Vec4, add_weighted_square
 
 

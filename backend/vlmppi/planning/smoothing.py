@@ -15,7 +15,8 @@ MPPI controller smooths its control sequence the same way (Savitzky-Golay) after
 from __future__ import annotations
 
 import numpy as np
-import torch
+
+from ..lazy import torch  # the fused planner uses control_smoother with no torch
 
 
 def control_smoother(horizon: int, window: int, order: int) -> np.ndarray:

@@ -6,10 +6,12 @@ is due. The planner always plans every registered mode; the tracker follows the 
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from collections import deque
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,8 +19,8 @@ from ..config import Settings
 from ..control.pid import PidTracker, Reference
 from ..messages import FlightTelemetry, SelectorTelemetry
 from ..modes import MODES
-from ..planning.ensemble import MppiEnsemble, PlanResult
 from ..planning.progress import ProgressWatch, recovery_path
+from ..planning.result import PlanResult
 from ..vehicle.base import Vehicle, VehicleState
 from ..world.esdf import Esdf
 from ..world.landing import landing_reference, plan_landing
@@ -26,6 +28,9 @@ from ..world.scene import Scene
 from .clock import SimClock
 from .events import EventLog
 from .recording import NullRecorder
+
+if TYPE_CHECKING:  # the planner's backend is chosen at run time (planning/backend.py)
+    from ..planning.ensemble import MppiEnsemble
 
 
 @dataclass
@@ -349,7 +354,7 @@ class MissionLoop:
         else:
             x_pred = self.reference().sample(st.t + L)  # along the trajectory being flown
         qp = self.query_planner
-        qp.U = self.planner.U.clone()
+        qp.U = copy.deepcopy(self.planner.U)  # a numpy array or a tensor, by backend
         if not at_rest:  # hovering, the plan L seconds on starts where this one does: no shift
             qp.shift(L)
         for _ in range(self.settings.grounding.query_iterations):
@@ -496,6 +501,8 @@ class MissionLoop:
             clearance_m=self._clearance(st.p),
             instruction=g.instruction if g is not None else None,
             planner_ms=round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
+            planner_backend=getattr(self.planner, "backend", None),
+            planner_fallback=getattr(self.planner, "fallback_reason", None),
             selector=selector,
             stalled=[MODES[k].key for k, bad in zip(self.planner.modes, self.watch.stalled) if bad],
             recovering=None if self.recovery is None else MODES[self.planner.modes[self.recovery["row"]]].key,

@@ -32,7 +32,8 @@ from ..grounding.scheduler import GroundingScheduler, InstructionError, check_in
 from ..grounding.selectors import make_selector
 from ..messages import ConsoleEvent, Decision, ModeInfo, Telemetry
 from ..modes import BY_KEY, KEYS, MODES, ModeError, resolve_mode
-from ..planning.ensemble import MppiEnsemble, heading_to_goal
+from ..planning.backend import make_ensemble
+from ..planning.result import heading_to_goal
 from ..vehicle.base import VehicleError
 from ..world.scene import Scene, SceneError, load_scene
 from .clock import SimClock, WallClock
@@ -151,10 +152,10 @@ class MissionService(FrameSource):
             scene=scene,
             esdf=esdf,
             vehicle=vehicle,
-            planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r),
+            planner=make_ensemble(s.planning, s.modes, esdf, scene.mission, r),
             clock=SimClock() if self.real else WallClock(self.time_scale),  # a real vehicle's advance() waits
             grounding=grounding,
-            query_planner=MppiEnsemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919),
+            query_planner=make_ensemble(s.planning, s.modes, esdf, scene.mission, r, seed=7919),
             camera=self.stream,
             event_log=self.events,
         )
