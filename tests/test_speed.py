@@ -26,7 +26,7 @@ print("HEAVY " + ",".join(heavy), file=sys.stderr)
 
 
 def _imports_after(*args, tmp_path=None) -> set[str]:
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"))
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), VLMPPI_PLANNING__BACKEND="fused")
     r = subprocess.run(
         [sys.executable, "-c", PROBE.format(args=list(args))], capture_output=True, text=True, env=env, cwd=tmp_path
     )
@@ -50,7 +50,7 @@ def test_a_headless_fly_imports_no_torch(tmp_path):
 
 
 def test_bench_reports_fused_and_reference_in_one_run():
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"))
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), VLMPPI_PLANNING__BACKEND="fused")
     cmd = [sys.executable, "-m", "vlmppi.cli", "bench", "--json", "--iterations", "3", "--no-flight"]
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=900)
     assert r.returncode == 0, r.stderr

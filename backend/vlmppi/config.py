@@ -170,8 +170,9 @@ class RoutesConfig(BaseModel):
 
 class PlanningConfig(BaseModel):
     backend: Literal["fused", "torch"] = Field(
-        "fused",
-        description="fused: the compiled CPU kernel (planning/fused); torch: the reference (and the CUDA path)",
+        "torch",
+        description="fused: the compiled CPU kernel (planning/fused; opt-in until its open failures are fixed, "
+        "README); torch: the reference (and the CUDA path)",
     )
     device: str = Field("cpu", description="torch device; 'auto' takes cuda when present (then torch runs)")
     num_samples: int = Field(128, ge=1, description="N per mode")
