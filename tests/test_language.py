@@ -169,9 +169,13 @@ def test_a_failing_server_keeps_the_mode_then_holds_then_recovers():
         assert np.linalg.norm(loop.vehicle.state().v) < 0.3  # holding position
         assert np.linalg.norm(loop.vehicle.state().p - p_hold) < 0.5
         fake.behaviour = "answer"
+        n = len(g.decisions)
         res = loop.run()
         assert res.outcome == "goal"
-        assert res.decisions[-1]["outcome"] == "ok"
+        # answered again once the server is back; a query still in flight at the goal is cancelled (the
+        # selector idles after the mission)
+        after = [d["outcome"] for d in res.decisions[n:]]
+        assert "ok" in after and all(o == "ok" for o in after[:-1]) and after[-1] in ("ok", "cancelled"), after
 
 
 def test_ground_cli(tmp_path):
