@@ -171,7 +171,9 @@ def test_a_failing_server_keeps_the_mode_then_holds_then_recovers():
         fake.behaviour = "answer"
         res = loop.run()
         assert res.outcome == "goal"
-        assert res.decisions[-1]["outcome"] == "ok"
+        # the last answer is ok (a query still in flight at the goal is recorded as cancelled: the selector idles)
+        answered = [d["outcome"] for d in res.decisions if d["outcome"] != "cancelled"]
+        assert answered[-1] == "ok" and all(d["outcome"] != "pending" for d in res.decisions)
 
 
 def test_ground_cli(tmp_path):

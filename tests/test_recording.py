@@ -102,7 +102,7 @@ def test_every_channel_and_its_count_against_the_flight(recorded):
     ok = [a for a in answers if a["outcome"] == "ok"]
     assert ok[0]["key"] == "left_hug" and ok[-1]["key"] == "right_hug"
     assert all(a["latency_s"] == pytest.approx(2.5) for a in ok)
-    assert all(a["outcome"] == "pending" for a in answers[len(ok) :])  # at most the query in flight at the goal
+    assert all(a["outcome"] == "cancelled" for a in answers[len(ok) :])  # at most the query in flight at the goal
     queries = [m for _, m in msgs["/selector/query"]]
     assert '"keep to the left"' in queries[0]["prompt"] and '"hug the right wall"' in queries[-1]["prompt"]
     jpeg = msgs["/selector/image"][0][1]
