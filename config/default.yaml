@@ -35,7 +35,9 @@ world:
   # a mesh's surfaces are sampled this densely before they are voxelised
   scan_sample_m: 0.03
 planning:
-  # torch device; 'auto' takes cuda when present
+  # fused: the compiled CPU kernel (planning/fused; opt-in until its open failures are fixed, README); torch: the reference (and the CUDA path)
+  backend: torch
+  # torch device; 'auto' takes cuda when present (then torch runs)
   device: cpu
   # N per mode
   num_samples: 128
@@ -59,8 +61,8 @@ planning:
   smoothing_window: 0
   # degree of that local polynomial fit (2 keeps a climb or a descent)
   smoothing_order: 2
-  # torch intra-op threads; 0 keeps torch's choice
-  threads: 0
+  # compute threads of the planner and the selector's encoder (torch, numba) per process; 1 lets concurrent vlmppi processes share the cores; 0 = the libraries' own choice
+  threads: 1
   nav:
     # per-step distance-to-goal weight
     w_goal: 2.0
@@ -321,3 +323,57 @@ mavlink:
   # climb rate of `--takeoff`
   takeoff_speed_mps: 0.6
   takeoff_timeout_s: 30.0
+betaflight:
+  # MSP link: tcp:HOST:PORT or a serial device (/dev/ttyACM0)
+  connect: tcp:127.0.0.1:5761
+  # where MAVLink ODOMETRY arrives (a VIO / LiDAR-odometry bridge)
+  odometry: udp:0.0.0.0:14540
+  # MSP_SET_RAW_RC stream and outer-loop rate
+  rc_rate_hz: 50.0
+  # velocity error -> acceleration [1/s]
+  k_vel: 3.0
+  # vertical velocity error -> acceleration [1/s]
+  k_vel_z: 4.0
+  # hover-throttle estimate: integral of the vertical velocity error
+  k_hover_i: 0.25
+  # first guess of the hover throttle (0..1)
+  hover_throttle: 0.55
+  # largest roll/pitch the outer loop asks for
+  tilt_max_deg: 25.0
+  a_max_z_mps2: 3.0
+  # rates set on the FC (ACTUAL, linear)
+  roll_pitch_rate_dps: 300
+  yaw_rate_dps: 200
+  # ANGLE mode: full stick = this tilt
+  angle_limit_deg: 45
+  # ANGLE mode's attitude gain (PID_LEVEL P) set on the FC
+  level_p: 70
+  # RC loss: sticks held this long (stage 1)
+  failsafe_delay_s: 0.5
+  # then this (stage 2)
+  failsafe_procedure: AUTO-LAND
+  # AUTO-LAND disarms after this at most
+  failsafe_landing_time_s: 20
+  # no MSP answer for this long: link lost
+  link_timeout_s: 0.5
+  # no odometry for this long: the outer loop levels out
+  odometry_timeout_s: 0.3
+  takeoff_speed_mps: 0.5
+  land_speed_mps: 0.4
+  # write the setup to the FC's EEPROM (default: RAM only)
+  persist_setup: false
+  # the SITL executable; default: the one `make setup` built
+  sitl_binary: null
+  # a boot whose PID loop has not run by then is restarted
+  sitl_boot_timeout_s: 6.0
+  sitl_boot_attempts: 4
+  # physics and FDM packets to the SITL
+  sitl_fdm_rate_hz: 1000.0
+  # rotor spin-up time constant in the SITL's physics
+  sitl_motor_tau_s: 0.02
+  # ODOMETRY from the SITL's physics
+  sitl_odometry_hz: 100.0
+  # the SITL's simulated time paced to real time (serve sets it); off: stepped by the flight loop, as fast as physics, firmware and planner allow (fly)
+  sitl_realtime: false
+  # latitude, longitude, altitude of the SITL's virtual GPS origin
+  sitl_home: [47.397742, 8.545594, 488.0]

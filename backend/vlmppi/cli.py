@@ -61,8 +61,6 @@ def _apply_args(settings, args):
 
 
 def cmd_fly(args) -> int:
-    from .grounding.scheduler import InstructionError
-    from .grounding.selectors import SelectorError, make_selector
     from .modes import resolve_mode
     from .runtime.flight import fly_language, fly_mode, world_for, write_track_csv
 
@@ -87,6 +85,9 @@ def cmd_fly(args) -> int:
     if args.time_scale < 0:
         raise UsageError(f"--time-scale must be >= 0, got {args.time_scale}")
     if language:
+        from .grounding.scheduler import InstructionError
+        from .grounding.selectors import SelectorError, make_selector
+
         instructions = ([(0.0, args.prompt)] if args.prompt is not None else []) + [(float(t), x) for t, x in args.at]
         try:
             selector = make_selector(settings)
@@ -128,6 +129,9 @@ def _fly_real(args, mode, language: bool) -> int:
     settings = _apply_args(Settings(), args)
     if args.timeout is not None:
         settings.mission.timeout_s = args.timeout
+    sitl = args.vehicle == "betaflight-sitl"
+    if sitl:  # lockstep (as fast as firmware, physics and planner go) unless paced to real time
+        settings.betaflight.sitl_realtime = args.time_scale == 1.0
     try:
         if args.map and args.scene is None:
             if not args.goal:
@@ -153,7 +157,7 @@ def _fly_real(args, mode, language: bool) -> int:
             selector=selector,
             camera_source=args.camera,
             calibration=Path(args.camera_calibration) if args.camera_calibration else None,
-            takeoff=args.takeoff,
+            takeoff=args.takeoff or sitl,  # the SITL's drone starts on the floor below the start
             land=not args.no_land,
             seed=args.seed,
         )
@@ -274,6 +278,8 @@ def cmd_serve(args) -> int:
         raise UsageError("--connect and --camera are for a real vehicle (--vehicle mavlink)")
     if args.scene is None and not (is_real(args.vehicle) and args.map):
         args.scene = "apartment"
+    if args.vehicle == "betaflight-sitl":
+        settings.betaflight.sitl_realtime = True  # the console lives in real time
     try:
         service = MissionService(
             settings,
@@ -467,6 +473,8 @@ def cmd_eval(args) -> int:
     from .eval.suite import run_eval
 
     if args.scenes:
+        if args.executor != "local":
+            raise UsageError("--scenes campaigns run on local --workers; --executor ray flies one scene's suites")
         return _eval_campaign(args)
     if args.only or args.partial:
         raise UsageError("--only and --partial work on the rooms of --scenes DIR")
@@ -479,9 +487,27 @@ def cmd_eval(args) -> int:
         modes = [resolve_mode(m).key for m in args.modes.split(",")] if args.modes else None
     except ValueError as e:
         raise UsageError(str(e)) from None
-    res = run_eval(
-        settings, scene, args.suite, args.trials, args.workers, Path(args.out), progress=not args.json, modes=modes
-    )
+    if args.address and args.executor != "ray":
+        raise UsageError("--address goes with --executor ray")
+    from .eval.trials import FlightsFailed
+
+    try:
+        res = run_eval(
+            settings,
+            scene,
+            args.suite,
+            args.trials,
+            args.workers,
+            Path(args.out),
+            progress=not args.json,
+            modes=modes,
+            executor=args.executor,
+            address=args.address,
+        )
+    except FlightsFailed as e:
+        print(f"vlmppi eval: {e}; the finished flights are kept in {Path(args.out) / 'flights'}", file=sys.stderr)
+        print("vlmppi eval: run the same command again to fly only the missing ones", file=sys.stderr)
+        return 1
     summary = {
         "out": str(Path(args.out).resolve()),
         "wall_s": res["wall_s"],
@@ -557,7 +583,9 @@ def _scenes_generate(args) -> int:
 def cmd_bench(args) -> int:
     from .bench import run_bench
 
-    res = run_bench(iterations=args.iterations, scene_name=args.scene, flight=not args.no_flight)
+    res = run_bench(
+        iterations=args.iterations, scene_name=args.scene, flight=not args.no_flight, startup=not args.no_startup
+    )
     if args.json:
         print(json.dumps(res))
     else:
@@ -599,7 +627,12 @@ def cmd_config(args) -> int:
 
 
 def _vehicle_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--vehicle", default="sim", help="sim (default) | mavlink (PX4 offboard, ArduPilot guided)")
+    p.add_argument(
+        "--vehicle",
+        default="sim",
+        help="sim (default) | mavlink (PX4 offboard, ArduPilot guided) | betaflight (MSP, odometry over MAVLink) | "
+        "betaflight-sitl (the Betaflight 4.6 firmware flying MuJoCo's quadrotor)",
+    )
     p.add_argument(
         "--connect", help="a real vehicle's link: udpin:0.0.0.0:14540, udpout:HOST:PORT, tcp:HOST:PORT, /dev/ttyX:BAUD"
     )
@@ -705,6 +738,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--iterations", type=int, default=200)
     b.add_argument("--scene", default="apartment")
     b.add_argument("--no-flight", action="store_true", help="skip the 15 s headless flight timing")
+    b.add_argument("--no-startup", action="store_true", help="skip startup_s (a `fly` in a new process)")
     b.add_argument("--json", action="store_true")
     b.set_defaults(fn=cmd_bench)
 
@@ -730,6 +764,13 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--json", action="store_true")
     e.add_argument("--no-record", action="store_true", help="do not write flight records (MCAP)")
     e.add_argument("--map", help="plan on a scan (.ply, .pcd, .obj, .stl) instead of the scene's geoms")
+    e.add_argument(
+        "--executor",
+        choices=["local", "ray"],
+        default="local",
+        help="local: --workers processes here; ray: one task per flight on Ray (pip install '.[ray]')",
+    )
+    e.add_argument("--address", help="with --executor ray: join the cluster at this address (default: a local Ray)")
 
     sv2 = sub.add_parser(
         "sim-vehicle", help="the MuJoCo quadrotor as a PX4-like MAVLink vehicle with an MJPEG FPV camera (real time)"
@@ -783,12 +824,22 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _is_scene_error(e: Exception) -> bool:
+    """A SceneError, checked without importing world.scene (it imports MuJoCo): if that module was
+    never imported, nothing raised one."""
+    scene = sys.modules.get("vlmppi.world.scene")
+    return scene is not None and isinstance(e, scene.SceneError)
+
+
 def main(argv: list[str] | None = None) -> int:
     from pydantic import ValidationError
 
     from .modes import ModeError, load_plugin
-    from .world.scene import SceneError
 
+    # one BLAS/OpenMP thread per process unless the user chose: concurrent vlmppi processes then share
+    # the cores instead of spinning against each other (planning.threads sets the planner's own)
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
     ap = build_parser()
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(message)s")
@@ -796,7 +847,7 @@ def main(argv: list[str] | None = None) -> int:
         for path in getattr(args, "mode_plugin", []):
             load_plugin(path)  # before any setting is read: the plug-in's section validates like the others
         return args.fn(args)
-    except (UsageError, SceneError, ModeError) as e:
+    except (UsageError, ModeError) as e:
         print(f"vlmppi {args.cmd}: error: {e}", file=sys.stderr)
         return USAGE_ERROR
     except ValidationError as e:  # a bad setting (config file or VLMPPI_* variable)
@@ -810,6 +861,9 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except Exception as e:  # a bug, not bad input: one line, the traceback with --verbose
+        if _is_scene_error(e):
+            print(f"vlmppi {args.cmd}: error: {e}", file=sys.stderr)
+            return USAGE_ERROR
         if args.verbose:
             raise
         print(

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import torch
 from pydantic import Field
 
+from ..lazy import torch
 from .base import GuideContext, GuideTerms, Mode, ModeParams, RowTerm, Vec4, add_weighted, add_weighted_square
 
 

@@ -18,16 +18,20 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Annotated, ClassVar
+from typing import TYPE_CHECKING, Annotated, ClassVar, Union
 
-import torch
 from pydantic import BaseModel, ConfigDict, Field
+
+from ..lazy import torch
+
+if TYPE_CHECKING:
+    import torch
 
 # a bias component: an acceleration (m/s^2) or, the fourth, a yaw rate (rad/s); beyond +-10 the planner's clip
 # (planning.a_max_mps2, yaw_rate_max_rps) makes it meaningless, and a NaN would poison every rollout
 BiasComponent = Annotated[float, Field(ge=-10, le=10)]
 Vec4 = tuple[BiasComponent, BiasComponent, BiasComponent, BiasComponent]
-Weight = float | torch.Tensor
+Weight = Union[float, "torch.Tensor"]
 
 
 class ModeParams(BaseModel):
@@ -54,7 +58,7 @@ class GuideContext:
     z_now: float = 0.0  # the drone's altitude at this planning step
 
 
-TermAdd = Callable[[torch.Tensor, object, dict[str, Weight], GuideContext], None]
+TermAdd = Callable[["torch.Tensor", object, "dict[str, Weight]", "GuideContext"], None]
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,6 @@ between calls.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -23,23 +22,10 @@ from . import costs
 from .dynamics import rollout, sum_components
 from .guides import EnsembleGuide
 from .memory import tune_allocator
+from .result import PlanResult, heading_to_goal  # noqa: F401  (heading_to_goal: callers import it from here)
 from .smoothing import control_smoother, smooth_nominal
 
 tune_allocator()
-
-
-@dataclass
-class PlanResult:
-    modes: list[int]  # mode index of each row
-    states: np.ndarray  # (K, H+1, 7) optimal trajectory of each mode, row 0 = the state planned from
-    times: np.ndarray  # (H+1,) seconds from the planning time
-    feasible: np.ndarray  # (K,) bool: the trajectory keeps the drone's hull out of every obstacle
-    min_gap: np.ndarray  # (K,) metres, smallest hull clearance along it
-    cost: np.ndarray  # (K,) cost of each mode's mean sequence before this update
-    compute_ms: float
-    cost_to_go: np.ndarray | None = None  # (K,) each mode's cost-to-go (route metres) at the planned-from state
-    progress: np.ndarray | None = None  # (K,) how much of it the optimal trajectory gains over the horizon
-    stalled: np.ndarray | None = None  # (K,) bool, set by the mission's progress watch (planning/progress.py)
 
 
 def resolve_device(device: str) -> str:
@@ -49,6 +35,9 @@ def resolve_device(device: str) -> str:
 
 
 class MppiEnsemble:
+    backend = "torch"
+    fallback_reason: str | None = None  # why the torch reference runs where the fused step was asked for
+
     def __init__(
         self,
         cfg: PlanningConfig,
@@ -327,8 +316,3 @@ class MppiEnsemble:
         )
         out.compute_ms = (_time.perf_counter() - t0) * 1e3
         return out
-
-
-def heading_to_goal(mission: Mission) -> float:
-    n = mission.n_long
-    return math.atan2(n[1], n[0])

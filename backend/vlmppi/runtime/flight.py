@@ -12,7 +12,8 @@ import numpy as np
 
 from ..config import Settings
 from ..modes import MODES
-from ..planning.ensemble import MppiEnsemble, heading_to_goal
+from ..planning.backend import make_ensemble
+from ..planning.result import heading_to_goal
 from ..world.esdf import Esdf, load_or_build_esdf
 from ..world.scene import Scene, SceneError
 from .clock import SimClock, WallClock
@@ -83,12 +84,14 @@ def fly_mode(
     """time_scale > 0 paces the flight to that multiple of real time (WallClock); 0 flies as fast as it can.
     ``vehicle``: a real one (runtime/vehicles.py), which runs in wall time and stays the caller's to close."""
     esdf = esdf or world_for(scene, settings)
+    r = settings.vehicle.radius_m
+    # the planner first: its kernels load before the record opens, so the record's clock starts with the flight
+    planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
     meta = {"mode": MODES[mode].key, "seed": seed, **_vehicle_meta(vehicle)}
     recorder = recorder_for(settings, scene, record, meta)
     yaw0 = heading_to_goal(scene.mission)
     own = vehicle is None
     vehicle = vehicle if vehicle is not None else make_vehicle("sim", settings, scene, yaw=yaw0)
-    planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, settings.vehicle.radius_m, seed=seed)
     loop = MissionLoop(
         settings=settings,
         scene=scene,
@@ -132,6 +135,9 @@ def fly_language(
         check_instruction(text, settings.grounding.instruction_max_chars)
     esdf = esdf or world_for(scene, settings)
     selector = selector or make_selector(settings)
+    r = settings.vehicle.radius_m
+    planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
+    query_planner = make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
     meta = {"selector": selector.name, "seed": seed, "instructions": json.dumps(instructions), **_vehicle_meta(vehicle)}
     if camera is not None:
         meta["camera"] = camera.source
@@ -139,9 +145,6 @@ def fly_language(
     yaw0 = heading_to_goal(scene.mission)
     own = vehicle is None
     vehicle = vehicle if vehicle is not None else make_vehicle("sim", settings, scene, yaw=yaw0)
-    r = settings.vehicle.radius_m
-    planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed)
-    query_planner = MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919)
     grounding = GroundingScheduler(
         settings.grounding,
         selector,
@@ -201,6 +204,10 @@ def summarize(result: FlightResult, scene: Scene, esdf: Esdf, settings: Settings
     out["stalls"] = sum(1 for e in result.events if e["kind"] == "stall" and e["mode"] in flown)
     out["recoveries"] = sum(1 for e in result.events if e["kind"] == "recovered" and e["mode"] in flown)
     out["route_fallback"] = "; ".join(r["reason"] for r in result.routes if r["fallback"] and r["key"] in flown)
+    if result.velocity_error_mps:  # how the vehicle flew the PID's commands (the sim's controller, or Betaflight)
+        e = np.asarray(result.velocity_error_mps)
+        out["velocity_error_mps_rms"] = round(float(np.sqrt(np.mean(e * e))), 4)
+        out["velocity_error_mps_max"] = round(float(e.max()), 4)
     return out
 
 

@@ -6,10 +6,12 @@ is due. The planner always plans every registered mode; the tracker follows the 
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from collections import deque
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,8 +19,8 @@ from ..config import Settings
 from ..control.pid import PidTracker, Reference
 from ..messages import FlightTelemetry, SelectorTelemetry
 from ..modes import MODES
-from ..planning.ensemble import MppiEnsemble, PlanResult
 from ..planning.progress import ProgressWatch, recovery_path
+from ..planning.result import PlanResult
 from ..vehicle.base import Vehicle, VehicleState
 from ..world.esdf import Esdf
 from ..world.landing import landing_reference, plan_landing
@@ -26,6 +28,9 @@ from ..world.scene import Scene
 from .clock import SimClock
 from .events import EventLog
 from .recording import NullRecorder
+
+if TYPE_CHECKING:  # the planner's backend is chosen at run time (planning/backend.py)
+    from ..planning.ensemble import MppiEnsemble
 
 
 @dataclass
@@ -47,6 +52,8 @@ class FlightResult:
     decisions: list[dict] = field(default_factory=list)  # the selector log
     events: list[dict] = field(default_factory=list)  # progress watch: {t, kind: stall | recovered, mode, message}
     routes: list[dict] = field(default_factory=list)  # each mode's route: exists, fallback, reason, length
+    # |v - the velocity the PID commanded one PID tick earlier| while flying: how the vehicle flies its commands
+    velocity_error_mps: list[float] = field(default_factory=list)
 
     @property
     def reached_goal(self) -> bool:
@@ -88,6 +95,8 @@ class MissionLoop:
         self.plan_t = 0.0
         self.track: list[TrackSample] = []
         self.planner_ms: list[float] = []
+        self.velocity_error_mps: list[float] = []
+        self._v_cmd_world: np.ndarray | None = None
         self.outcome: str | None = None
         # "fixed" (fly --mode), "initial" (the default until the selector's first answer), "selector", "lock"
         self.mode_source = "fixed" if self.grounding is None else "initial"
@@ -345,7 +354,7 @@ class MissionLoop:
         else:
             x_pred = self.reference().sample(st.t + L)  # along the trajectory being flown
         qp = self.query_planner
-        qp.U = self.planner.U.clone()
+        qp.U = copy.deepcopy(self.planner.U)  # a numpy array or a tensor, by backend
         if not at_rest:  # hovering, the plan L seconds on starts where this one does: no shift
             qp.shift(L)
         for _ in range(self.settings.grounding.query_iterations):
@@ -405,6 +414,10 @@ class MissionLoop:
             if self.safety is not None:
                 self._safety(st)
             v_b, r = self.tracker.update(st.t, st.p, st.yaw, self.reference(), self.pid_every * self.dt_phys)
+            if self._v_cmd_world is not None and self.flight_state == "flying":
+                self.velocity_error_mps.append(float(np.linalg.norm(st.v - self._v_cmd_world)))
+            c, sn = np.cos(st.yaw), np.sin(st.yaw)  # the command is in the heading frame
+            self._v_cmd_world = np.array([c * v_b[0] - sn * v_b[1], sn * v_b[0] + c * v_b[1], v_b[2]])
             self.vehicle.command(v_b, r)
             self.track.append(TrackSample(t=st.t, p=st.p, v=st.v, yaw=st.yaw, mode=self.mode))
             self._check_end(st)
@@ -488,6 +501,8 @@ class MissionLoop:
             clearance_m=self._clearance(st.p),
             instruction=g.instruction if g is not None else None,
             planner_ms=round(self.planner_ms[-1], 3) if self.planner_ms else 0.0,
+            planner_backend=getattr(self.planner, "backend", None),
+            planner_fallback=getattr(self.planner, "fallback_reason", None),
             selector=selector,
             stalled=[MODES[k].key for k, bad in zip(self.planner.modes, self.watch.stalled) if bad],
             recovering=None if self.recovery is None else MODES[self.planner.modes[self.recovery["row"]]].key,
@@ -535,6 +550,7 @@ class MissionLoop:
             decisions=decisions,
             events=self.events,
             routes=self.route_info(),
+            velocity_error_mps=self.velocity_error_mps,
         )
         try:
             self.recorder.telemetry(self.telemetry(st))

@@ -1,13 +1,14 @@
 """Which vehicle a flight flies, its map and its camera: `--vehicle KIND --connect URL --map FILE --camera URL`.
 
 ``VEHICLE_KINDS`` maps a kind to its factory ``(settings, scene, connect, yaw) -> Vehicle``; every vehicle comes
-back wrapped in the safety layer with the geofence of its map. Another kind (Betaflight over MSP, its SITL)
-adds one entry with ``register_vehicle``.
+back wrapped in the safety layer with the geofence of its map. Kinds: sim, mavlink, betaflight (MSP),
+betaflight-sitl (the firmware flying MuJoCo); another kind adds one entry with ``register_vehicle``.
 """
 
 from __future__ import annotations
 
 import logging
+import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -45,7 +46,29 @@ def _mavlink(settings: Settings, scene: Scene, connect: str | None = None, yaw: 
         raise
 
 
-VEHICLE_KINDS: dict[str, Callable] = {"sim": _sim, "mavlink": _mavlink}
+def _betaflight(settings: Settings, scene: Scene, connect: str | None = None, yaw: float = 0.0):
+    """A Betaflight FC over MSP (--connect, default betaflight.connect), its state from MAVLink ODOMETRY on
+    betaflight.odometry (a VIO or LiDAR-odometry bridge)."""
+    from ..vehicle.betaflight.vehicle import connect_betaflight
+
+    return connect_betaflight(connect or settings.betaflight.connect, settings.betaflight)
+
+
+def _betaflight_sitl(settings: Settings, scene: Scene, connect: str | None = None, yaw: float = 0.0):
+    """The Betaflight SITL firmware flying MuJoCo's quadrotor, from the ground below the scene's start."""
+    from ..sim.betaflight_sitl import sitl_vehicle_or_error
+
+    if connect:
+        raise VehicleError("--connect is for a real vehicle; betaflight-sitl starts its own firmware and physics")
+    return sitl_vehicle_or_error(scene, settings, yaw)
+
+
+VEHICLE_KINDS: dict[str, Callable] = {
+    "sim": _sim,
+    "mavlink": _mavlink,
+    "betaflight": _betaflight,
+    "betaflight-sitl": _betaflight_sitl,
+}
 
 
 def register_vehicle(kind: str, factory: Callable) -> None:
@@ -66,7 +89,9 @@ def make_vehicle(kind: str, settings: Settings, scene: Scene, connect: str | Non
         raise VehicleError(f"unknown vehicle {kind!r}; known: {', '.join(VEHICLE_KINDS)}")
     fenced = is_real(kind) or settings.safety.ceiling_m is not None or settings.world.map_file is not None
     fence = geofence_for(scene, settings) if fenced else None
-    return SafetyLayer(factory(settings, scene, connect=connect, yaw=yaw), settings.safety, fence)
+    vehicle = factory(settings, scene, connect=connect, yaw=yaw)
+    # the watchdogs count in the vehicle's own time where it has one (the SITL's is simulated)
+    return SafetyLayer(vehicle, settings.safety, fence, clock=getattr(vehicle, "clock", time.monotonic))
 
 
 # --- the map ------------------------------------------------------------------------------------------------
