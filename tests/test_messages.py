@@ -92,6 +92,7 @@ def test_each_telemetry_field_is_declared_once():
     # camera are also config sections and the loop's parts)
     generic = {"t", "mode", "yaw", "selector", "instruction", "position", "velocity", "planner_ms"}
     generic |= {"vehicle", "safety", "camera", "stalled"}  # stalled: also the plan's flags and a campaign column
+    generic |= {"real_time_factor"}  # also a column of the Betaflight SITL rig's report (sim/betaflight_sitl.py)
     names = [n for n in messages.FlightTelemetry.model_fields if n not in generic]
     backend = ROOT / "backend" / "vlmppi"
     offenders = []
