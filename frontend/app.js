@@ -321,6 +321,7 @@ function connect() {
 }
 
 const openPrompts = new Set();  // decisions (by t_query) whose prompt is shown under their row
+let decisionsKey = "";  // what the decision table shows now
 
 async function refreshDecisions() {
   if ($("decisions-pane").hidden) return;
@@ -328,6 +329,10 @@ async function refreshDecisions() {
     const r = await fetch("/api/decisions");
     if (!r.ok) return;
     const rows = (await r.json()).slice(-40).reverse();
+    // rebuilt only when something changed: a row that is replaced every refresh cannot be clicked
+    const key = JSON.stringify(rows) + "|" + [...openPrompts].join(",");
+    if (key === decisionsKey) return;
+    decisionsKey = key;
     const body = $("decisions").querySelector("tbody");
     body.innerHTML = "";
     for (const d of rows) {

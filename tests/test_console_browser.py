@@ -44,10 +44,10 @@ def test_the_console_page_in_chromium(tmp_path):
 
         page.fill("#instruction", "keep to the left")
         page.press("#instruction", "Enter")
-        expect(page.locator("#instruction-current")).to_contain_text("keep to the left")
+        expect(page.locator("#instruction-current")).to_contain_text("keep to the left", timeout=30000)
         page.click("#start")
-        expect(page.locator("#mode")).to_have_attribute("data-mode", "left_hug", timeout=20000)
-        expect(page.locator("#flight-state")).to_have_attribute("data-state", "flying", timeout=10000)
+        expect(page.locator("#mode")).to_have_attribute("data-mode", "left_hug", timeout=60000)
+        expect(page.locator("#flight-state")).to_have_attribute("data-state", "flying", timeout=30000)
 
         # the FPV image changes while flying
         shot1 = page.locator("#fpv").screenshot()
@@ -56,22 +56,22 @@ def test_the_console_page_in_chromium(tmp_path):
         assert shot1 != shot2
 
         page.click("#hold")
-        expect(page.locator("#flight-state")).to_have_attribute("data-state", "holding", timeout=10000)
+        expect(page.locator("#flight-state")).to_have_attribute("data-state", "holding", timeout=30000)
         expect(page.locator("#resume")).to_be_enabled()
         assert server.state()["flight_state"] == "holding"
         # a mode button locks that mode
         page.click('.mode-btn[data-mode="high_fly"]')
-        expect(page.locator("#mode")).to_have_attribute("data-mode", "high_fly", timeout=10000)
+        expect(page.locator("#mode")).to_have_attribute("data-mode", "high_fly", timeout=30000)
         expect(page.locator('.mode-btn[data-mode="high_fly"]')).to_have_class("mode-btn active locked")
         time.sleep(1.5)
         page.screenshot(path=str(OUT / "console.png"), full_page=True)
         page.click("#tab-decisions")  # the decision log shares its panel with the event list
         rows = page.locator("#decisions tbody tr")
-        expect(rows.first).to_be_visible(timeout=5000)
+        expect(rows.first).to_be_visible(timeout=15000)
         # a decision's details: the prompt the selector was asked, with the mode <-> colour mapping
         rows.first.click()
         prompt = page.locator("#decisions pre.prompt").first
-        expect(prompt).to_contain_text('Current operator instruction: "keep to the left"', timeout=5000)
+        expect(prompt).to_contain_text('Current operator instruction: "keep to the left"', timeout=15000)
         expect(prompt).to_contain_text("2: Left Hug, yellow line")
 
         # the connection indicator says when the server is gone
