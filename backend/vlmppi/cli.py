@@ -60,9 +60,24 @@ def _apply_args(settings, args):
     return settings
 
 
+def _report_flight(args, flight, out: dict) -> int:
+    """A flight's summary (``out``) with its record, as JSON or one line per key; --out writes its track."""
+    from .runtime.flight import write_track_csv
+
+    out["record"] = str(flight.record) if flight.record else None
+    if args.out:
+        write_track_csv(flight.result, args.out)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for k, v in out.items():
+            print(f"{k:>24}: {v}")
+    return 0
+
+
 def cmd_fly(args) -> int:
     from .modes import resolve_mode
-    from .runtime.flight import fly_language, fly_mode, world_for, write_track_csv
+    from .runtime.flight import fly_language, fly_mode, world_for
 
     language = args.prompt is not None or bool(args.at)
     if language and args.mode is not None:
@@ -102,15 +117,7 @@ def cmd_fly(args) -> int:
         esdf = world_for(scene, settings)
         flight = fly_mode(settings, scene, mode.index, seed=args.seed, esdf=esdf, time_scale=args.time_scale)
         out = {"scene": scene.name, "mode": mode.key, "seed": args.seed, **flight.summary}
-    out["record"] = str(flight.record) if flight.record else None
-    if args.out:
-        write_track_csv(flight.result, args.out)
-    if args.json:
-        print(json.dumps(out))
-    else:
-        for k, v in out.items():
-            print(f"{k:>24}: {v}")
-    return 0
+    return _report_flight(args, flight, out)
 
 
 def _fly_real(args, mode, language: bool) -> int:
@@ -166,17 +173,7 @@ def _fly_real(args, mode, language: bool) -> int:
     out = {"scene": scene.name, "seed": args.seed}
     out.update({"selector": selector.name} if language else {"mode": mode.key})
     out.update(flight.summary)
-    out["record"] = str(flight.record) if flight.record else None
-    if args.out:
-        from .runtime.flight import write_track_csv
-
-        write_track_csv(flight.result, args.out)
-    if args.json:
-        print(json.dumps(out))
-    else:
-        for k, v in out.items():
-            print(f"{k:>24}: {v}")
-    return 0
+    return _report_flight(args, flight, out)
 
 
 def cmd_ground(args) -> int:
