@@ -18,6 +18,17 @@ from fake_vlm import free_port
 THREAD_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "VLMPPI_PLANNING__THREADS": "1", "MUJOCO_GL": "egl"}
 
 
+def until(pred, timeout: float, what: str):
+    """pred()'s first truthy value, polled every 0.1 s for ``timeout`` seconds; else an AssertionError."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        v = pred()
+        if v:
+            return v
+        time.sleep(0.1)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
 def free_udp_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))

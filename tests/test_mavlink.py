@@ -7,17 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from sim_vehicle import SimVehicle
-
-
-def _until(pred, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        v = pred()
-        if v:
-            return v
-        time.sleep(0.1)
-    raise AssertionError(f"timed out waiting for {what}")
+from sim_vehicle import SimVehicle, until
 
 
 def test_mavsdk_conformance_connect_telemetry_arm_offboard_velocity_body_land():
@@ -33,41 +23,41 @@ def test_mavsdk_conformance_connect_telemetry_arm_offboard_velocity_body_land():
         assert system is not None, "MAVSDK found no autopilot"
         tel, act, off = Telemetry(system), Action(system), Offboard(system)
         # telemetry: on the floor, disarmed, in Hold, a full 4S battery
-        _until(lambda: tel.landed_state() == LandedState.ON_GROUND, 20, "landed state")
+        until(lambda: tel.landed_state() == LandedState.ON_GROUND, 20, "landed state")
         assert not tel.armed() and tel.flight_mode() == FlightMode.HOLD
         pv = tel.position_velocity_ned()
         assert (
             abs(pv.position.down_m + 0.025) < 0.02 and abs(pv.position.north_m) < 0.05
         )  # the frame rests on the floor
-        bat = _until(lambda: tel.battery() if tel.battery().voltage_v > 0 else None, 10, "battery")
+        bat = until(lambda: tel.battery() if tel.battery().voltage_v > 0 else None, 10, "battery")
         assert 16.0 < bat.voltage_v < 16.9 and bat.remaining_percent > 95  # 4 cells at ~4.2 V
 
         with pytest.raises(OffboardError):  # MAVSDK itself refuses offboard before any setpoint
             off.start()
         act.arm()
-        _until(tel.armed, 10, "armed")
+        until(tel.armed, 10, "armed")
         # climb in offboard velocity-body: down is negative z of FRD
         off.set_velocity_body(VelocityBodyYawspeed(0.0, 0.0, -0.8, 0.0))
         off.start()
-        _until(lambda: tel.flight_mode() == FlightMode.OFFBOARD, 10, "offboard mode")
-        _until(lambda: tel.position_velocity_ned().position.down_m < -0.9, 15, "climbing above 0.9 m")
+        until(lambda: tel.flight_mode() == FlightMode.OFFBOARD, 10, "offboard mode")
+        until(lambda: tel.position_velocity_ned().position.down_m < -0.9, 15, "climbing above 0.9 m")
         assert tel.in_air()
         # forward = north at yaw 0 = our +x; right = east = our -y (the sim-vehicle reports our frame)
         off.set_velocity_body(VelocityBodyYawspeed(0.6, 0.0, 0.0, 0.0))
-        s = _until(lambda: (s := sv.status())["position"][0] > 0.8 and s, 15, "flying forward")
+        s = until(lambda: (s := sv.status())["position"][0] > 0.8 and s, 15, "flying forward")
         assert abs(s["position"][1]) < 0.15
         off.set_velocity_body(VelocityBodyYawspeed(0.0, 0.6, 0.0, 0.0))
-        s = _until(lambda: (s := sv.status())["position"][1] < -0.6 and s, 15, "flying right")
+        s = until(lambda: (s := sv.status())["position"][1] < -0.6 and s, 15, "flying right")
         # a positive (clockwise, FRD) yaw rate turns our heading negative
         yaw0 = sv.status()["yaw"]
         off.set_velocity_body(VelocityBodyYawspeed(0.0, 0.0, 0.0, 30.0))
-        _until(lambda: sv.status()["yaw"] < yaw0 - math.radians(20), 15, "yawing clockwise")
+        until(lambda: sv.status()["yaw"] < yaw0 - math.radians(20), 15, "yawing clockwise")
         off.set_velocity_body(VelocityBodyYawspeed(0.0, 0.0, 0.0, 0.0))
         att = tel.attitude_euler()
         assert abs(math.radians(att.yaw_deg) + sv.status()["yaw"]) < 0.2  # NED yaw = minus ours
         act.land()
-        _until(lambda: tel.flight_mode() == FlightMode.LAND, 10, "land mode")
-        _until(lambda: not tel.armed(), 40, "disarmed after the touchdown")
+        until(lambda: tel.flight_mode() == FlightMode.LAND, 10, "land mode")
+        until(lambda: not tel.armed(), 40, "disarmed after the touchdown")
         assert tel.landed_state() == LandedState.ON_GROUND
         s = sv.status()
         assert s["crashes"] == [] and s["position"][2] < 0.05 and not s["armed"]
@@ -92,7 +82,7 @@ def test_mavlink_vehicle_state_arming_takeoff_and_refusals(settings):
                 v.takeoff(1.0)
             v.arm()
             v.takeoff(1.2)
-            _until(lambda: v.takeoff_reached(1.2), 40, "take-off to 1.2 m")
+            until(lambda: v.takeoff_reached(1.2), 40, "take-off to 1.2 m")
             assert v.status().autopilot_mode == "OFFBOARD"
             assert abs(sv.status()["position"][2] - 1.2) < 0.2
             # the loop's velocity: +y is our left = west in NED
@@ -106,7 +96,7 @@ def test_mavlink_vehicle_state_arming_takeoff_and_refusals(settings):
             v.resume()
             assert v.status().autopilot_mode == "OFFBOARD"
             v.land()
-            _until(lambda: not sv.status()["armed"], 40, "landed and disarmed")
+            until(lambda: not sv.status()["armed"], 40, "landed and disarmed")
         finally:
             v.close()
 

@@ -7,19 +7,9 @@ import httpx
 import numpy as np
 import pytest
 
-from sim_vehicle import SimVehicle
+from sim_vehicle import SimVehicle, until
 from vlmppi.grounding.camera import PinholeCamera, project_to_pixels
 from vlmppi.grounding.stream import CalibrationError, StreamCamera, load_calibration
-
-
-def _until(pred, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        v = pred()
-        if v:
-            return v
-        time.sleep(0.1)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def test_a_ros_style_calibration_gives_the_projection(tmp_path, settings):
@@ -63,18 +53,18 @@ def test_the_stream_newest_frame_wins_goes_stale_when_stopped_and_comes_back(tmp
         assert cam.fx == settings.camera.fx and cam.R_CB.shape == (3, 3)
         stream = StreamCamera(sv.stream, cam, dist)
         try:
-            f = _until(stream.latest, 60, "the first frame")
+            f = until(stream.latest, 60, "the first frame")
             assert f.image.shape == (480, 640, 3) and f.image.dtype == np.uint8 and f.image.std() > 5
-            s = _until(lambda: (s := stream.status())["fps"] > 2 and s, 30, "a steady stream")
+            s = until(lambda: (s := stream.status())["fps"] > 2 and s, 30, "a steady stream")
             assert s["status"] == "ok" and s["age_s"] < 1.0
             seq = stream.latest().seq
             time.sleep(1.0)
             assert stream.latest().seq > seq  # frames keep coming; only the newest is kept
             sv.fault(camera="stop")
-            _until(lambda: stream.status()["status"] in ("stale", "dead"), 30, "the stream going stale")
+            until(lambda: stream.status()["status"] in ("stale", "dead"), 30, "the stream going stale")
             assert stream.latest().age_s > 1.0 and "old" in stream.describe()
             sv.fault(camera="ok")
-            _until(lambda: stream.status()["status"] == "ok", 60, "the stream back")
+            until(lambda: stream.status()["status"] == "ok", 60, "the stream back")
             assert stream.latest().age_s < 1.0
         finally:
             stream.close()
@@ -84,8 +74,8 @@ def test_the_stream_newest_frame_wins_goes_stale_when_stopped_and_comes_back(tmp
         square = PinholeCamera(480, 480, 380.0, 380.0, 240.0, 240.0, cam.R_CB, cam.t_BC)
         s3 = StreamCamera(sv.stream, square)
         try:
-            assert _until(s2.latest, 60, "a resized frame").image.shape == (240, 320, 3)
-            _until(lambda: "another aspect" in s3.status()["error"], 60, "the aspect error")
+            assert until(s2.latest, 60, "a resized frame").image.shape == (240, 320, 3)
+            until(lambda: "another aspect" in s3.status()["error"], 60, "the aspect error")
             assert s3.latest() is None
         finally:
             s2.close()
@@ -97,7 +87,7 @@ def test_a_dead_source_is_reported_not_raised(settings):
 
     stream = StreamCamera(f"http://127.0.0.1:{free_port()}/fpv.mjpg", PinholeCamera.from_config(settings.camera))
     try:
-        s = _until(lambda: (s := stream.status())["error"] and s, 30, "the open failure")
+        s = until(lambda: (s := stream.status())["error"] and s, 30, "the open failure")
         assert s["status"] == "dead" and stream.latest() is None and "cannot open" in s["error"]
     finally:
         stream.close()
