@@ -11,14 +11,7 @@ import time
 import pytest
 
 from conftest import ROOT
-
-SCENE = """<mujoco><worldbody>
-  <geom type="plane" size="6 3 0.1"/>
-  <geom type="box" size="4 0.05 1.3" pos="2.5 2.0 1.3"/>
-  <geom type="box" size="4 0.05 1.3" pos="2.5 -2.0 1.3"/>
-  <geom type="box" size="4 2.0 0.05" pos="2.5 0 2.65"/>
-  <geom type="box" size="0.25 0.5 0.6" pos="2.0 -0.3 0.6"/>
-</worldbody></mujoco>"""
+from test_eval import SCENE  # the same short corridor as the eval suite's tests
 
 
 @pytest.fixture(scope="module")
