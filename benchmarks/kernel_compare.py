@@ -24,6 +24,7 @@ import sys
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "backend"))
@@ -208,6 +209,7 @@ def main() -> None:
     S_nb = np.empty((K, N), f32)
     nb_args = (x.astype(f32), mean, eps, fu.sigma, fu.u_hi, fu.coef, fu.per_step, fu.const, fu._cells, fu._frame)
     nb_args = (*nb_args, d0, z_now, False, *fu._no_routes, S_nb)
+    numba.set_num_threads(1)  # one thread, as torch and Warp here
     out["numba_us"] = round(_median_us(lambda: kernel.score(*nb_args), args.iterations), 1)
 
     wp.init()

@@ -313,23 +313,31 @@ def test_backend_setting_chooses_the_planner(settings, apartment, apartment_esdf
         assert type(make_ensemble(cfg, settings.modes, apartment_esdf, m, r)) is cls
 
 
-@pytest.mark.xfail(
-    reason="open bug: on some runs two numba threads give a different step than one (2 of 6 runs on a loaded "
-    "machine); the fused step is opt-in (planning.backend) until it is found",
-    strict=False,
-)
 def test_fused_step_on_two_threads_equals_one(settings, apartment, apartment_esdf):
-    """planning.threads > 1 spreads the mode rows over numba's threads; each row is computed as on one."""
+    """planning.threads > 1 spreads the mode rows over numba's threads; each row is computed as on one,
+    bit for bit, also when the steps run on another thread than the one that made the planner (the
+    console's loop thread; numba's thread count is per calling thread)."""
+    import threading
+
     m, r = apartment.mission, settings.vehicle.radius_m
     x = np.concatenate([m.start, [0.2, 0.0, 0.0, 0.0]])
-    out = []
-    for threads in (1, 2):
+
+    def fly(threads, out):
         cfg = settings.planning.model_copy(update={"threads": threads})
         fu = FusedEnsemble(cfg, settings.modes, apartment_esdf, m, r, seed=2)
         for i in range(3):
             res = fu.step(x, now_s=0.05 * i)
-        out.append((res.states, fu.U.copy()))
-    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+        out.append((threads, res.states, fu.U.copy(), fu._S.copy()))
+
+    out = []
+    for threads in (1, 2):
+        fly(threads, out)
+        worker = threading.Thread(target=fly, args=(3 - threads, out))  # the other count, on a thread
+        worker.start()
+        worker.join()
+    assert [o[0] for o in out] == [1, 2, 2, 1]
+    for o in out[1:]:
+        assert all(np.array_equal(a, b) for a, b in zip(out[0][1:], o[1:])), o[0]
 
 
 def test_each_modes_candidate_keeps_its_side_on_every_seed(settings, apartment, apartment_esdf):

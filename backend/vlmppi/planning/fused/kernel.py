@@ -26,6 +26,7 @@ from . import terms
 
 f32 = np.float32
 _opts = dict(cache=True, error_model="numpy", fastmath=True, nogil=True)  # nogil: the console serves while it plans
+_W_CUT = f32(60.0)  # update: the weight exponent beyond which a sample weighs 0
 
 
 @numba.njit(**_opts)
@@ -139,17 +140,12 @@ def score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame
     S_out[k, :] = S
 
 
-@numba.njit(**_opts)
-def score(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt, S_out):
-    for k in range(eps.shape[1]):
-        score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt,
-                   S_out)  # fmt: skip
-
-
 @numba.njit(parallel=True, **_opts)
-def score_parallel(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt,
-                   S_out):  # fmt: skip
-    """``score`` with the mode rows spread over numba's threads (planning.threads > 1)."""
+def score(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt, S_out):
+    """Stage 1 for every mode row, the rows spread over numba's threads (numba.set_num_threads, from
+    planning.threads). One compilation for every thread count: a row is the same machine code on one
+    thread as on two, so the step's result does not depend on planning.threads (a serial compilation
+    of the same loops differs from this one in the last bits under fastmath)."""
     for k in numba.prange(eps.shape[1]):
         score_mode(k, x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_now, routed, Vt, Et, Mt,
                    S_out)  # fmt: skip
@@ -167,7 +163,10 @@ def update(U, mean, eps, S, sigma, u_hi, inv_temperature, step_size, w):
             s_min = min(s_min, S[k, n])
         z = 0.0
         for n in range(N):
-            e = math.exp(-(S[k, n] - s_min) * inv_temperature)
+            # exp(-x) for x >= 60 (< 1e-26 of the best sample's weight of 1) is taken as 0: float32 sums
+            # cannot see it, and the subnormal weights it would give make each product ~100x slower
+            x = (S[k, n] - s_min) * inv_temperature
+            e = math.exp(-min(x, _W_CUT)) * f32(x < _W_CUT)
             w[k, n] = e
             z += e
         inv_z = f32(1.0 / z)

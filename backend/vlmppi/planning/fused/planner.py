@@ -66,10 +66,9 @@ class FusedEnsemble:
         self.device = "cpu"
         self.seed = int(seed)
         self._draws = 0
-        self.threads = int(cfg.threads)
-        if self.threads > 1:
-            numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
-        self._score = kernel.score_parallel if self.threads > 1 else kernel.score
+        self.threads = int(cfg.threads)  # 0: numba's own choice, a thread per core
+        cap = numba.config.NUMBA_NUM_THREADS
+        self._numba_threads = cap if self.threads <= 0 else min(self.threads, cap)
         K, N, H = self.K, self.N, self.H
         self.sigma = np.asarray(cfg.sigma, dtype=f32)
         self.u_hi = np.array([cfg.a_max_mps2] * 3 + [cfg.yaw_rate_max_rps], dtype=f32)
@@ -208,7 +207,8 @@ class FusedEnsemble:
         eps = self.draw_noise() if eps is None else np.ascontiguousarray(np.swapaxes(eps, 2, 3), dtype=f32)
         mean = np.add(self.U, self.bias, out=self._mean)
         S = self._S
-        self._score(
+        numba.set_num_threads(self._numba_threads)  # per calling thread: the loop's, the selector's query
+        kernel.score(
             x64.astype(f32), mean, eps, self.sigma, self.u_hi, self.coef, self.per_step, self.const,
             self._cells, self._frame, f32(d0), f32(x64[2]), routed, *self._route_arrays, S,
         )  # fmt: skip
