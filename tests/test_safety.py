@@ -1,9 +1,10 @@
-"""The safety layer around the sim vehicle (it wraps every vehicle): the geofence's arithmetic, a ceiling that
-refuses the climb, a start outside the fence that holds at its edge; and every action in the record."""
+"""The safety layer around the sim vehicle (it wraps every vehicle): the geofence's arithmetic, a ceiling the
+planner plans under, a ceiling that refuses the climb of a planner that does not know it, a start outside the
+fence that holds at its edge; and every action in the record."""
 
 import numpy as np
 
-from vlmppi.runtime.flight import fly_mode, track_arrays
+from vlmppi.runtime.flight import fly_mode, track_arrays, world_for
 from vlmppi.runtime.records import read_record
 from vlmppi.vehicle.safety import Geofence
 from vlmppi.world import load_scene
@@ -27,10 +28,49 @@ def test_geofence_arithmetic():
     assert thin.lo[0] == -np.inf and thin.hi[0] == np.inf and thin.hi[1] == 7.4
 
 
-def test_a_ceiling_refuses_the_climb_and_the_flight_goes_on_below_it(settings, apartment, tmp_path):
+def test_the_planner_plans_under_the_ceiling_and_says_why_high_fly_stays_low(settings, apartment, tmp_path):
+    """The geofence is folded into the planner's map (world_for, Esdf.within_fence): high_fly (cruise 2.35 m)
+    under a 1.4 m ceiling routes and flies below it over the boxes, on every seed, without the safety layer
+    having to cut a climb; the route says why the mode cannot keep its altitude."""
     s = settings.model_copy(deep=True)
+    s.safety.ceiling_m = 1.4
+    esdf = world_for(apartment, s)
+    assert esdf.unfenced is not None and esdf.distance_at([2.0, 0.0, 1.45]) < s.vehicle.radius_m  # past the fence
+    assert esdf.obstacles.distance_at([2.0, 0.0, 1.45]) > 0.3  # free of obstacles there
+    assert bool(np.all(esdf.grid <= esdf.obstacles.grid))
+    for seed in range(3):
+        f = fly_mode(s, apartment, 4, seed=seed, esdf=esdf, record=tmp_path / f"under-{seed}.mcap")
+        _, p, _, _ = track_arrays(f.result)
+        assert f.summary["reached_goal"] and not f.summary["collided"], f.summary
+        assert p[:, 2].max() < 1.4, (seed, p[:, 2].max())
+        assert f.summary["min_clearance_m"] > 0.05  # the boxes' clearance: the fence is no obstacle to the metric
+        assert "the room and the geofence keep the route below" in f.summary["route_fallback"]
+        assert "/safety" not in read_record(f.record).messages  # nothing to refuse
+
+
+EMPTY = """<mujoco model="empty">
+  <worldbody>
+    <geom name="floor" type="plane" size="8 4 0.1"/>
+    <geom name="ceiling" type="box" size="5.1 2.6 0.05" pos="4 0 3.05"/>
+    <geom name="wall_back" type="box" size="0.05 2.6 1.5" pos="-1.05 0 1.5"/>
+    <geom name="wall_front" type="box" size="0.05 2.6 1.5" pos="9.05 0 1.5"/>
+    <geom name="wall_left" type="box" size="5.1 0.05 1.5" pos="4 2.55 1.5"/>
+    <geom name="wall_right" type="box" size="5.1 0.05 1.5" pos="4 -2.55 1.5"/>
+  </worldbody>
+</mujoco>"""
+
+
+def test_a_ceiling_refuses_the_climb_and_the_flight_goes_on_below_it(settings, tmp_path):
+    """A planner that does not know the fence (planned on the map without it: an operator's own planner, a
+    fence set after the plan): the safety layer refuses every climb past the ceiling. In an empty room, so
+    that flying lower than planned hits nothing (over furniture it would: that is why the planner's map
+    folds the fence in, the test above)."""
+    (tmp_path / "empty.xml").write_text(EMPTY)
+    room = load_scene(str(tmp_path / "empty.xml"), settings.world.scenes_dir, start="0,0,1", goal="8,0,1")
+    s = settings.model_copy(deep=True)
+    unfenced = world_for(room, s)
     s.safety.ceiling_m = 1.4  # high_fly cruises at 2.35 m: every climb above 1.4 m is refused
-    f = fly_mode(s, apartment, 4, seed=0, record=tmp_path / "ceiling.mcap")
+    f = fly_mode(s, room, 4, seed=0, esdf=unfenced, record=tmp_path / "ceiling.mcap")
     _, p, _, _ = track_arrays(f.result)
     assert f.summary["reached_goal"] and not f.summary["collided"], f.summary
     assert p[:, 2].max() < 1.4 + 0.1  # the velocity is cut to arrive at the fence, not past it

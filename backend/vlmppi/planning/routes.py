@@ -46,7 +46,7 @@ from ..world.esdf import Esdf
 from ..world.scene import Mission
 
 log = logging.getLogger(__name__)
-ROUTES_FORMAT = 3  # bump when the construction changes so stale caches are rebuilt
+ROUTES_FORMAT = 4  # bump when the construction changes so stale caches are rebuilt
 FRAME_CHANNELS = ("e_lat", "z_route", "hx", "hy", "slope")
 _SLOPE = 2.0  # the filled field rises this steeply into blocked cells (for the planner's lerps)
 
@@ -270,8 +270,8 @@ def _straight_frame(esdf: Esdf, mission: Mission) -> np.ndarray:
 # --- one mode's route -----------------------------------------------------------------------------------
 
 
-def _character(key: str, params, points: np.ndarray, mission: Mission, rc) -> str:
-    """Why the route does not keep the mode's character, or ''."""
+def _character(key: str, params, points: np.ndarray, mission: Mission, rc, fenced: bool = False) -> str:
+    """Why the route does not keep the mode's character, or ''. ``fenced``: the map folds in a geofence."""
     s = side_of(key)
     if s and len(points) > 1:
         e = (points - mission.start) @ mission.n_lat
@@ -289,7 +289,8 @@ def _character(key: str, params, points: np.ndarray, mission: Mission, rc) -> st
     if key == "high_fly" and len(points):
         top = float(points[:, 2].max())
         if top < params.z_ref_m - rc.fallback_altitude_m:
-            return f"the room keeps the route below {top:.2f} m (cruise altitude {params.z_ref_m:.2f} m)"
+            what = "the room and the geofence keep" if fenced else "the room keeps"
+            return f"{what} the route below {top:.2f} m (cruise altitude {params.z_ref_m:.2f} m)"
     return ""
 
 
@@ -333,7 +334,7 @@ def build_mode_route(
     reasons = []
     if margin < own:
         reasons.append(f"the narrowest passage leaves less than the mode's {own:.2f} m gap: routed with {margin:.2f} m")
-    why = _character(key, params, pts, mission, rc)
+    why = _character(key, params, pts, mission, rc, fenced=esdf.unfenced is not None)
     if why:
         reasons.append(why)
     # the cost-to-go: the preference without the hugs' side terms, plus the tube around the route. The

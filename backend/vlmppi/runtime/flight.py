@@ -20,12 +20,14 @@ from .clock import SimClock, WallClock
 from .metrics import flight_summary
 from .mission import FlightResult, MissionLoop
 from .recording import NullRecorder, open_recorder
-from .vehicles import make_vehicle
+from .vehicles import fence_of, make_vehicle
 
 
-def world_for(scene: Scene, settings: Settings, check: bool = True) -> Esdf:
+def world_for(scene: Scene, settings: Settings, check: bool = True, vehicle: str = "sim") -> Esdf:
     """The ESDF the planner flies on: built from the scan `world.map_file` (--map) when one is given, else from
-    the scene's geoms; cached either way. ``check``: the mission's start and goal must be free."""
+    the scene's geoms; cached either way; with the geofence of a ``vehicle`` of that kind folded in
+    (Esdf.within_fence) when it has one, so the plans stay where the safety layer lets the drone go.
+    ``check``: the mission's start and goal must be free (of obstacles: the fence is the safety layer's)."""
     w = settings.world
     if w.map_file is not None:
         from ..world.scan import load_or_build_map
@@ -35,11 +37,15 @@ def world_for(scene: Scene, settings: Settings, check: bool = True) -> Esdf:
         esdf = load_or_build_esdf(scene, w.voxel_m, w.padding_m, w.cache_dir)
     if check:
         check_mission(scene, esdf, settings.vehicle.radius_m)
+    fence = fence_of(vehicle, scene, settings)
+    if fence is not None:
+        esdf = esdf.within_fence(fence.lo, fence.hi, settings.vehicle.radius_m)
     return esdf
 
 
 def check_mission(scene: Scene, esdf: Esdf, radius_m: float, which: tuple[str, ...] = ("start", "goal")) -> None:
     """Start and goal must lie inside the map and in free space with room for the drone."""
+    esdf = esdf.obstacles
     for what, p in (("start", scene.mission.start), ("goal", scene.mission.goal)):
         if what not in which:
             continue

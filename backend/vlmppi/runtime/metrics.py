@@ -19,8 +19,9 @@ def lateral_offsets(p: np.ndarray, mission: Mission) -> np.ndarray:
 
 
 def clearances(p: np.ndarray, esdf: Esdf, radius_m: float) -> np.ndarray:
-    """Gap between the drone's bounding sphere and the nearest obstacle (ESDF - radius)."""
-    return esdf.query_np(p) - radius_m
+    """Gap between the drone's bounding sphere and the nearest obstacle (ESDF - radius; a geofence the
+    planner's map folds in is not an obstacle)."""
+    return esdf.obstacles.query_np(p) - radius_m
 
 
 def flight_summary(t: np.ndarray, p: np.ndarray, v: np.ndarray, mission: Mission, esdf: Esdf, radius_m: float) -> dict:

@@ -515,7 +515,7 @@ class MissionLoop:
     def _clearance(self, p: np.ndarray) -> float:
         if not np.all(np.isfinite(p)):  # a broken state (the loop faults on it) must not break the telemetry too
             return 0.0
-        return round(self.esdf.distance_at(p) - self.settings.vehicle.radius_m, 4)
+        return round(self.esdf.obstacles.distance_at(p) - self.settings.vehicle.radius_m, 4)  # not the fence
 
     def _vehicle_telemetry(self) -> dict:
         """The vehicle's status, the safety layer's state and the streamed camera's, for the console's vehicle

@@ -38,7 +38,7 @@ def fly_real(
     land: bool = True,
     seed: int = 0,
 ) -> Flight:
-    esdf = world_for(scene, settings, check=False)
+    esdf = world_for(scene, settings, check=False, vehicle=kind)
     r = settings.vehicle.radius_m
     check_mission(scene, esdf, r, which=("goal",))  # before anything moves
     why = geofence_for(scene, settings).why_outside(scene.mission.goal)

@@ -121,7 +121,8 @@ class MissionService(FrameSource):
 
     def _build(self, scene: Scene, keep_menu: bool = False) -> None:
         s = self.settings
-        esdf = world_for(scene, s, check=not self.real)  # a real drone's start is where it is: checked at Start
+        # a real drone's start is where it is: checked at Start
+        esdf = world_for(scene, s, check=not self.real, vehicle=self.vehicle_kind)
         if self.real:
             check_mission(scene, esdf, s.vehicle.radius_m, which=("goal",))
         old = getattr(self, "loop", None)

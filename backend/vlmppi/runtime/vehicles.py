@@ -81,14 +81,11 @@ def is_real(kind: str) -> bool:
 
 
 def make_vehicle(kind: str, settings: Settings, scene: Scene, connect: str | None = None, yaw: float = 0.0):
-    """The vehicle of ``kind``, connected, inside the safety layer with the map's geofence. The sim has its
-    walls in the physics: it is fenced only when asked (a ceiling, or a scan as its map), so an open MJCF
-    whose obstacles do not bound the room flies as it always did."""
+    """The vehicle of ``kind``, connected, inside the safety layer with its geofence (fence_of)."""
     factory = VEHICLE_KINDS.get(kind)
     if factory is None:
         raise VehicleError(f"unknown vehicle {kind!r}; known: {', '.join(VEHICLE_KINDS)}")
-    fenced = is_real(kind) or settings.safety.ceiling_m is not None or settings.world.map_file is not None
-    fence = geofence_for(scene, settings) if fenced else None
+    fence = fence_of(kind, scene, settings)
     vehicle = factory(settings, scene, connect=connect, yaw=yaw)
     # the watchdogs count in the vehicle's own time where it has one (the SITL's is simulated)
     return SafetyLayer(vehicle, settings.safety, fence, clock=getattr(vehicle, "clock", time.monotonic))
@@ -106,6 +103,15 @@ def map_bounds(scene: Scene, settings: Settings) -> tuple[np.ndarray, np.ndarray
         m = load_or_build_map(w.map_file, w.voxel_m, w.padding_m, w.cache_dir, w.scan_sample_m)
         return np.asarray(m.lo), np.asarray(m.hi)
     return scene.bounds()
+
+
+def fence_of(kind: str, scene: Scene, settings: Settings) -> Geofence | None:
+    """The geofence the safety layer keeps a vehicle of ``kind`` in (None: unfenced), which the planner's map
+    folds in too (runtime/flight.world_for). The sim has its walls in the physics: it is fenced only when
+    asked (a ceiling, or a scan as its map), so an open MJCF whose obstacles do not bound the room flies as
+    it always did."""
+    fenced = is_real(kind) or settings.safety.ceiling_m is not None or settings.world.map_file is not None
+    return geofence_for(scene, settings) if fenced else None
 
 
 def geofence_for(scene: Scene, settings: Settings) -> Geofence:

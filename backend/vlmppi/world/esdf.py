@@ -8,7 +8,7 @@ Euclidean distance transform of the hull's voxels (bounded below by the plane di
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -60,6 +60,7 @@ class Esdf:
     voxel: float
     grid: np.ndarray  # (nx, ny, nz) float32, metres
     device: str = "cpu"
+    unfenced: Esdf | None = field(default=None, repr=False)  # within_fence: the map of the obstacles alone
 
     def __post_init__(self):
         self.shape = np.array(self.grid.shape)
@@ -134,6 +135,27 @@ class Esdf:
         v = torch.lerp(v[0:4], v[4:8], f[0].reshape(-1), out=f.new_empty(4, v.shape[1]))
         v = torch.lerp(v[0:2], v[2:4], f[1].reshape(-1))
         return torch.lerp(v[0], v[1], f[2].reshape(-1)).view(shape)
+
+    def within_fence(self, lo, hi, radius_m: float) -> Esdf:
+        """The map the planner flies on when a geofence bounds the drone's centre (vehicle/safety.py, a box
+        whose unbounded sides are infinite): each face of the fence enters as a surface ``radius_m`` beyond
+        it, so a trajectory whose centre crosses the fence is a contact, and the nominal margin and the
+        feasibility check keep it inside as they keep it off a wall. The modes' routes, searched on this
+        grid, stay inside too (a high_fly under a 1.4 m ceiling plans its pass below 1.4 m, not at its cruise
+        altitude). ``unfenced`` keeps the obstacles' own map (the mission's start and goal are checked on it:
+        a start outside the fence is the safety layer's to hold, not an error)."""
+        lo, hi = np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
+        axes = [self.origin[i] + self.voxel * np.arange(self.grid.shape[i]) for i in range(3)]
+        inside = [np.minimum(a - lo[i], hi[i] - a) for i, a in enumerate(axes)]  # +inf on an unbounded side
+        to_fence = np.minimum(np.minimum(inside[0][:, None, None], inside[1][None, :, None]), inside[2][None, None, :])
+        grid = np.minimum(self.grid, (to_fence + radius_m).astype(np.float32))
+        base = self.unfenced or self
+        return Esdf(origin=self.origin, voxel=self.voxel, grid=grid, device=self.device, unfenced=base)
+
+    @property
+    def obstacles(self) -> Esdf:
+        """The map without a fence folded in (within_fence): what the mission's start and goal must be free of."""
+        return self.unfenced or self
 
     def distance_at(self, p) -> float:
         """The same trilinear value for one point, in plain numpy (a torch call costs ~0.1 ms of overhead)."""
