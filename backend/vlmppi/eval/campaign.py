@@ -16,7 +16,6 @@ import json
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +25,7 @@ from ..config import Settings
 from ..modes import KEYS, MODES
 from ..runtime.metrics import intra_mode_rmse
 from .contact_sheet import contact_sheet, track_xyz
+from .executors import process_pool
 
 COLUMNS = ("time_s", "path_length_m", "mean_lateral_offset_m", "mean_altitude_m", "p5_clearance_m")
 
@@ -97,7 +97,7 @@ def _map(fn, jobs, workers: int, label: str, progress: bool):
 
     tick()
     if workers > 1:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
+        with process_pool(workers) as ex:
             for r in ex.map(fn, jobs, chunksize=1):
                 out.append(r)
                 tick()

@@ -23,6 +23,7 @@ import functools
 import hashlib
 import json
 import logging
+import multiprocessing
 import os
 import pickle
 import sys
@@ -38,6 +39,14 @@ from ..modes import MODES
 
 log = logging.getLogger(__name__)
 ONE_THREAD = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
+def process_pool(workers: int) -> ProcessPoolExecutor:
+    """Worker processes started fresh (spawn), not forked: a process that has planned already runs GNU
+    OpenMP (numba's threading layer for the fused step, torch's), and a fork of it aborts at its first
+    parallel loop. Each worker imports vlmppi once (a second or two) and loads the plug-ins its flights'
+    settings name (modes.plugins)."""
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
 
 
 @dataclass
@@ -237,7 +246,7 @@ def run_flights(
     if executor == "ray":
         _run_ray(specs, todo, address, finished)
     elif executor == "local" and workers > 1 and len(todo) > 1:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
+        with process_pool(workers) as ex:
             futures = {ex.submit(_fly_or_fail, specs[i], None, 1): i for i in todo}
             for fut in as_completed(futures):
                 finished(futures[fut], fut.result())
