@@ -6,6 +6,8 @@ Flies the language suite (each mode's natural instructions, eval/trials.py, seed
 selector, renders the FPV frame at every query (as a VLM selector would be shown it) and measures each
 candidate drawn on it (grounding/legibility.py): the share that self-intersect in the image and the mean
 turning per metre of their 3D trajectories. The overlays of trial 0 are saved into --out to look at.
+The planner is the configured one (planning.backend, planning.smoothing_window: set them with
+VLMPPI_PLANNING__BACKEND=torch, VLMPPI_PLANNING__SMOOTHING_WINDOW=9 and so on).
 """
 
 from __future__ import annotations
@@ -27,7 +29,8 @@ from vlmppi.grounding.camera import PinholeCamera  # noqa: E402
 from vlmppi.grounding.overlay import drawn_polylines, save_png  # noqa: E402
 from vlmppi.grounding.scheduler import GroundingScheduler  # noqa: E402
 from vlmppi.grounding.selectors import make_selector  # noqa: E402
-from vlmppi.planning.ensemble import MppiEnsemble, heading_to_goal  # noqa: E402
+from vlmppi.planning.backend import make_ensemble  # noqa: E402
+from vlmppi.planning.result import heading_to_goal  # noqa: E402
 from vlmppi.runtime.flight import world_for  # noqa: E402
 from vlmppi.runtime.mission import MissionLoop  # noqa: E402
 from vlmppi.sim.vehicle import MujocoVehicle  # noqa: E402
@@ -58,9 +61,9 @@ def fly(settings, scene, esdf, instruction, seed):
         scene=scene,
         esdf=esdf,
         vehicle=MujocoVehicle(scene, settings, yaw=heading_to_goal(scene.mission)),
-        planner=MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed),
+        planner=make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed),
         grounding=g,
-        query_planner=MppiEnsemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919),
+        query_planner=make_ensemble(settings.planning, settings.modes, esdf, scene.mission, r, seed=seed + 7919),
         instructions=[(0.0, instruction)],
     )
     try:

@@ -35,8 +35,8 @@ world:
   # a mesh's surfaces are sampled this densely before they are voxelised
   scan_sample_m: 0.03
 planning:
-  # fused: the compiled CPU kernel (planning/fused; opt-in until its open failures are fixed, README); torch: the reference (and the CUDA path)
-  backend: torch
+  # fused: the compiled CPU kernel (planning/fused, numba); torch: the reference (and the CUDA path)
+  backend: fused
   # torch device; 'auto' takes cuda when present (then torch runs)
   device: cpu
   # N per mode

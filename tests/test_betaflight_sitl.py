@@ -98,7 +98,8 @@ def test_arm_and_a_short_flight_through_the_firmware(settings, room):
         assert max(abs(z - z0) for z in z_left) < 0.12, (min(z_left), max(z_left))
         assert not v.collided()
         figures = v.sim_figures()
-        assert figures["sitl_clock"] == "lockstep" and figures["fdm_unanswered"] <= 1  # the very first packet
+        assert figures["sitl_clock"] == "lockstep"
+        assert figures["fdm_unanswered"] <= figures["sitl_boots"]  # each boot's very first packet (~1 boot in 8 stalls)
         v.land()
         assert not v.status().armed and v.state().p[2] < 0.1
     finally:

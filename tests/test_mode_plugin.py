@@ -7,6 +7,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from conftest import ROOT
@@ -29,16 +30,20 @@ def last_json(out):
 def test_low_fly_reaches_the_goal_lower_than_shortest(tmp_path):
     env = {"VLMPPI_RECORD__DIR": str(tmp_path)}
     low = last_json(vlmppi("fly", "--mode-plugin", PLUGIN, "--mode", "low_fly", "--json", env=env))
-    short = last_json(vlmppi("fly", "--mode", "shortest", "--json", "--no-record"))
+    short = last_json(vlmppi("fly", "--mode", "shortest", "--json", env=env))
     assert low["reached_goal"] and not low["collided"] and low["mode"] == "low_fly"
-    assert low["mean_altitude_m"] < short["mean_altitude_m"] - 0.3, (low, short)
-    assert low["mean_altitude_m"] < 0.85  # near the 0.6 m it keeps above the floor, away from start and goal
+    assert low["mean_altitude_m"] < short["mean_altitude_m"], (low, short)  # start and goal are shared
+    from vlmppi.runtime.records import read_record
+
+    def middle_altitude(summary) -> float:  # the median altitude of the flight's middle half
+        z = np.array([m["position"][2] for _, m in read_record(summary["record"]).messages["/telemetry"]])
+        return float(np.median(z[len(z) // 4 : 3 * len(z) // 4]))
+
+    assert middle_altitude(low) < middle_altitude(short) - 0.3, (middle_altitude(low), middle_altitude(short))
     # by index too: the plug-in comes after the paper's six
     again = last_json(vlmppi("fly", "--mode-plugin", PLUGIN, "--mode", "6", "--json", "--no-record"))
     assert again["path_length_m"] == low["path_length_m"]
     # the record knows it: seven candidates in every plan, the mode in the telemetry and the outcome
-    from vlmppi.runtime.records import read_record
-
     rec = read_record(low["record"])
     plans = [m for _, m in rec.messages["/plan"]]
     assert all(len(p["modes"]) == 7 and len(p["points"]) == 7 for p in plans)

@@ -170,9 +170,8 @@ class RoutesConfig(BaseModel):
 
 class PlanningConfig(BaseModel):
     backend: Literal["fused", "torch"] = Field(
-        "torch",
-        description="fused: the compiled CPU kernel (planning/fused; opt-in until its open failures are fixed, "
-        "README); torch: the reference (and the CUDA path)",
+        "fused",
+        description="fused: the compiled CPU kernel (planning/fused, numba); torch: the reference (and the CUDA path)",
     )
     device: str = Field("cpu", description="torch device; 'auto' takes cuda when present (then torch runs)")
     num_samples: int = Field(128, ge=1, description="N per mode")
