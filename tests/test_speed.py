@@ -51,6 +51,7 @@ def test_a_headless_fly_imports_no_torch(tmp_path):
 
 def test_bench_reports_fused_and_reference_in_one_run():
     env = dict(os.environ, PYTHONPATH=str(ROOT / "backend"), VLMPPI_PLANNING__BACKEND="fused")
+    env.pop("VLMPPI_PLANNING__THREADS", None)
     cmd = [sys.executable, "-m", "vlmppi.cli", "bench", "--json", "--iterations", "3", "--no-flight"]
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=900)
     assert r.returncode == 0, r.stderr
@@ -60,6 +61,10 @@ def test_bench_reports_fused_and_reference_in_one_run():
     assert res["large_reference"]["shape"] == res["large"]["shape"] == [6, 1024, 64]
     assert res["paper_size"]["state_steps_per_s"] > 0 and res["fused_speedup"]["paper_size"] > 0
     assert 0 < res["startup_s"] < 600
+    assert res["threads"] == 1  # the default: one compute thread per process
+    if (os.cpu_count() or 1) > 1:  # and the same step with every core
+        for key in ("paper_size_all_cores", "large_all_cores"):
+            assert res[key]["threads"] == os.cpu_count() and res[key]["backend"] == "fused", res[key]
 
 
 def _thrusts_matrix_form(fc, R, omega_body, v_world, v_cmd_body, yaw_rate_cmd, dt, yaw_sp):

@@ -1,7 +1,9 @@
 """Benchmarks measured in one run: the planner step at the paper's size and a large size, with the
 default backend (``paper_size``, ``large``: the fused kernel) and the torch reference
-(``paper_size_reference``, ``large_reference``) back to back in the same process, the same paper-size
-work as six separate planners, a headless flight's wall time, and the start-up of a ``fly``."""
+(``paper_size_reference``, ``large_reference``) back to back in the same process, the default step on
+every core (``paper_size_all_cores``, ``large_all_cores``: planning.threads = the cores, as for a planner
+that has the machine to itself; the default of one thread is what concurrent processes share), the same
+paper-size work as six separate planners, a headless flight's wall time, and the start-up of a ``fly``."""
 
 from __future__ import annotations
 
@@ -63,8 +65,8 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
     K = len(MODES)
     default = settings.planning.backend
 
-    def ens(n, h, modes=None, backend=default):
-        cfg = settings.planning.model_copy(update={"backend": backend})
+    def ens(n, h, modes=None, backend=default, threads=None):
+        cfg = settings.planning.model_copy(update={"backend": backend, "threads": threads or settings.planning.threads})
         return make_ensemble(cfg, settings.modes, esdf, scene.mission, r, modes=modes, num_samples=n, horizon=h)
 
     N, H = settings.planning.num_samples, settings.planning.horizon
@@ -78,6 +80,17 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
     large_iters = max(30, iterations // 4)
     res["large"] = _figure(_time_steps([big], x, large_iters, warmup=5), [K, 1024, 64], big.backend)
     res["large_reference"] = _figure(_time_steps([big_ref], x, large_iters, warmup=5), [K, 1024, 64], "torch")
+    cores = os.cpu_count() or 1
+    if cores > 1 and settings.planning.threads != cores:  # the default step with the machine to itself
+        for name, (n, h), iters, warm in (
+            ("paper_size", (N, H), iterations, 20),
+            ("large", (1024, 64), large_iters, 5),
+        ):
+            pl = ens(n, h, threads=cores)
+            res[f"{name}_all_cores"] = {
+                **_figure(_time_steps([pl], x, iters, warmup=warm), [K, n, h], pl.backend),
+                "threads": cores,
+            }
     res["fused_speedup"] = {
         "paper_size": round(res["paper_size_reference"]["median_ms"] / res["paper_size"]["median_ms"], 2),
         "large": round(res["large_reference"]["median_ms"] / res["large"]["median_ms"], 2),

@@ -151,42 +151,49 @@ def score(x0, mean, eps, sigma, u_hi, coef, per_step, const, grid, frame, d0, z_
                    S_out)  # fmt: skip
 
 
-@numba.njit(**_opts)
+@numba.njit(parallel=True, **_opts)
 def update(U, mean, eps, S, sigma, u_hi, inv_temperature, step_size, w):
     """Eq. 4 and 3 per mode: w_n = exp(-(S_n - min S) / lambda) / sum, U += eta (sum_n w_n u_n - mean),
     on the clipped samples u_n (drawn again from eps, as stage 1 drew them). ``w`` (K, N) receives
-    the normalised weights."""
-    K, H, N = eps.shape[1], eps.shape[2], eps.shape[3]
-    for k in range(K):
-        s_min = S[k, 0]
+    the normalised weights. The mode rows spread over numba's threads, as in ``score``."""
+    K = eps.shape[1]
+    for k in numba.prange(K):
+        _update_mode(k, U, mean, eps, S, sigma, u_hi, inv_temperature, step_size, w)
+
+
+@numba.njit(**_opts)
+def _update_mode(k, U, mean, eps, S, sigma, u_hi, inv_temperature, step_size, w):
+    """``update`` for mode row k."""
+    H, N = eps.shape[2], eps.shape[3]
+    s_min = S[k, 0]
+    for n in range(N):
+        s_min = min(s_min, S[k, n])
+    z = 0.0
+    for n in range(N):
+        # exp(-x) for x >= 60 (< 1e-26 of the best sample's weight of 1) is taken as 0: float32 sums
+        # cannot see it, and the subnormal weights it would give make each product ~100x slower
+        x = (S[k, n] - s_min) * inv_temperature
+        e = math.exp(-min(x, _W_CUT)) * f32(x < _W_CUT)
+        w[k, n] = e
+        z += e
+    inv_z = f32(1.0 / z)
+    for n in range(N):
+        w[k, n] *= inv_z
+    wk = w[k]
+    for h in range(H):
+        m = (mean[0, k, h], mean[1, k, h], mean[2, k, h], mean[3, k, h])
+        e0, e1, e2, e3 = eps[0, k, h], eps[1, k, h], eps[2, k, h], eps[3, k, h]
+        a0 = a1 = a2 = a3 = f32(0.0)
         for n in range(N):
-            s_min = min(s_min, S[k, n])
-        z = 0.0
-        for n in range(N):
-            # exp(-x) for x >= 60 (< 1e-26 of the best sample's weight of 1) is taken as 0: float32 sums
-            # cannot see it, and the subnormal weights it would give make each product ~100x slower
-            x = (S[k, n] - s_min) * inv_temperature
-            e = math.exp(-min(x, _W_CUT)) * f32(x < _W_CUT)
-            w[k, n] = e
-            z += e
-        inv_z = f32(1.0 / z)
-        for n in range(N):
-            w[k, n] *= inv_z
-        wk = w[k]
-        for h in range(H):
-            m = (mean[0, k, h], mean[1, k, h], mean[2, k, h], mean[3, k, h])
-            e0, e1, e2, e3 = eps[0, k, h], eps[1, k, h], eps[2, k, h], eps[3, k, h]
-            a0 = a1 = a2 = a3 = f32(0.0)
-            for n in range(N):
-                ax, ay, az, ar = sample_controls(e0[n], e1[n], e2[n], e3[n], m, sigma, u_hi, n)
-                a0 += wk[n] * ax
-                a1 += wk[n] * ay
-                a2 += wk[n] * az
-                a3 += wk[n] * ar
-            U[0, k, h] += step_size * (a0 - m[0])
-            U[1, k, h] += step_size * (a1 - m[1])
-            U[2, k, h] += step_size * (a2 - m[2])
-            U[3, k, h] += step_size * (a3 - m[3])
+            ax, ay, az, ar = sample_controls(e0[n], e1[n], e2[n], e3[n], m, sigma, u_hi, n)
+            a0 += wk[n] * ax
+            a1 += wk[n] * ay
+            a2 += wk[n] * az
+            a3 += wk[n] * ar
+        U[0, k, h] += step_size * (a0 - m[0])
+        U[1, k, h] += step_size * (a1 - m[1])
+        U[2, k, h] += step_size * (a2 - m[2])
+        U[3, k, h] += step_size * (a3 - m[3])
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -91,17 +91,33 @@ def _sin_cos_half_turn(phi):
     return s, np.float32(1.0) + p2 * c
 
 
-@numba.njit(cache=True, fastmath=True, error_model="numpy", nogil=True)
+_CHUNK = 2048  # pairs per block of fill_standard_normal: a fixed split, whatever the thread count
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy", nogil=True, parallel=True)
 def fill_standard_normal(out, key):
-    """Fill the float32 array ``out`` (even size, any shape, C-contiguous) with N(0, 1) samples."""
+    """Fill the float32 array ``out`` (even size, any shape, C-contiguous) with N(0, 1) samples. Pair j
+    (values j and n + j) is Box-Muller of the 64 bits of counter j: the result depends on the key only.
+    The pairs are filled in fixed blocks of _CHUNK spread over numba's threads, each block the same loop
+    on one thread or two, so the same key gives the same bits at any planning.threads."""
     flat = out.reshape(-1)
     if flat.size % 2:
         raise ValueError("fill_standard_normal needs an even number of samples")
     key = np.uint64(key)  # a Python int arrives as int64, and int64 + uint64 is float64 in numba
+    n = flat.size // 2
+    first, second = flat[:n], flat[n:]
+    for b in numba.prange((n + _CHUNK - 1) // _CHUNK):
+        lo = b * _CHUNK
+        hi = min(n, lo + _CHUNK)
+        _fill_pairs(first[lo:hi], second[lo:hi], key + np.uint64(lo) * _GOLDEN)
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy", nogil=True)
+def _fill_pairs(first, second, key):
+    """Pairs j = 0, 1, ... of the block whose counter starts at ``key``: first[j], second[j]."""
     inv24 = np.float32(2.0**-24)
     half = np.float32(0.5)
-    n = flat.size // 2
-    for j in range(n):
+    for j in range(first.shape[0]):
         x = mix64(key + np.uint64(j + 1) * _GOLDEN)  # 64 random bits -> two 24-bit uniforms
         u1 = (np.float32(x >> np.uint64(40)) + half) * inv24  # (0, 1]: its log is finite
         u2 = np.float32((x >> np.uint64(16)) & np.uint64(0xFFFFFF)) * inv24  # [0, 1)
@@ -109,5 +125,5 @@ def fill_standard_normal(out, key):
         # Box-Muller's angle theta = 2 pi u2 - pi; with phi = theta / 2:
         # cos theta = 1 - 2 sin^2 phi, sin theta = 2 sin phi cos phi
         sin_phi, cos_phi = _sin_cos_half_turn(np.float32(math.pi) * (u2 - half))
-        flat[j] = r * (np.float32(1.0) - np.float32(2.0) * sin_phi * sin_phi)
-        flat[n + j] = r * (np.float32(2.0) * sin_phi * cos_phi)
+        first[j] = r * (np.float32(1.0) - np.float32(2.0) * sin_phi * sin_phi)
+        second[j] = r * (np.float32(2.0) * sin_phi * cos_phi)

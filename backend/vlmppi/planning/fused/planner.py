@@ -195,6 +195,7 @@ class FusedEnsemble:
         reference's layout (4, K, N, H) replaces the drawn noise (tests pin the step to the reference
         with it; its sample 0 is ignored, as the reference's)."""
         t0 = time.perf_counter()
+        numba.set_num_threads(self._numba_threads)  # per calling thread: the loop's, the selector's query
         if now_s is not None:
             if self._last_time is not None:
                 self.shift(now_s - self._last_time)
@@ -207,7 +208,6 @@ class FusedEnsemble:
         eps = self.draw_noise() if eps is None else np.ascontiguousarray(np.swapaxes(eps, 2, 3), dtype=f32)
         mean = np.add(self.U, self.bias, out=self._mean)
         S = self._S
-        numba.set_num_threads(self._numba_threads)  # per calling thread: the loop's, the selector's query
         kernel.score(
             x64.astype(f32), mean, eps, self.sigma, self.u_hi, self.coef, self.per_step, self.const,
             self._cells, self._frame, f32(d0), f32(x64[2]), routed, *self._route_arrays, S,
