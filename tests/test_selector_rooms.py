@@ -111,6 +111,11 @@ def test_the_planners_candidates_in_the_unseen_room(room, offline):
     ):
         c = offline.select(None, text, cands, "")
         assert c.index in available, (text, c.reason)
+        if text in ("keep to the left side", "stay on the right"):  # the hug while it is clearly on that side
+            hug = 2 if "left" in text else 3
+            if hug in available and value[hug] >= 0.15:
+                assert c.index == hug, (text, c.reason, value)
+                continue
         assert value[c.index] >= value[available].max() - tolerance - 1e-9, (text, c.reason, value)
     c = offline.select(None, "keep to the left side", cands, "")
     assert c.key == "left_hug" or "falls short" in c.reason or "not feasible" in c.reason, c.reason

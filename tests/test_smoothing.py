@@ -73,11 +73,9 @@ def _turning_per_metre(settings, scene, esdf, window: int) -> float:
 
 
 def test_smoothing_straightens_the_candidates(settings, apartment, apartment_esdf):
-    """Same state, same seeds: the smoothed ensemble's optimal trajectories turn less per metre. Measured
-    with the routed planner: window 9, order 2 about 36 -> 26 deg/m (the smoothing is off by default:
-    planning.smoothing_window 0); order 1 gave 30 -> 9
-    before the routes, but under the routes it flattened climbs and descents (high_fly under a 1.4 m
-    ceiling touched the boxes, low_fly stayed 0.87 m up): tests/test_safety.py, tests/test_mode_plugin.py."""
+    """Same state, same seeds: the smoothed ensemble's optimal trajectories (the default, window 9 and a
+    local quadratic) turn less per metre than without (window 0). Over the language suite's frames the
+    default halves the self-intersecting candidates (README, benchmarks/candidate_legibility.py)."""
     raw = _turning_per_metre(settings, apartment, apartment_esdf, 0)
     smooth = _turning_per_metre(settings, apartment, apartment_esdf, 9)
     assert smooth < 0.8 * raw, (raw, smooth)

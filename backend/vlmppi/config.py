@@ -185,14 +185,14 @@ class PlanningConfig(BaseModel):
     yaw_rate_max_rps: float = Field(1.5, gt=0)
     bias_gamma: float = Field(0.85, gt=0, lt=1, description="gamma of eq. 11")
     smoothing_window: int = Field(
-        0,
+        9,
         ge=0,
         le=64,
-        description="steps of the local fit that smooths each nominal sequence after its update; 0 = off "
-        "(off by default: the campaigns and tables were measured without it; 9 straightens the candidates)",
+        description="steps of the local fit that smooths each nominal sequence after its update (the "
+        "candidates' curls and loops, README); 0 = off",
     )
     smoothing_order: int = Field(
-        2, ge=0, le=4, description="degree of that local polynomial fit (2 keeps a climb or a descent)"
+        2, ge=0, le=4, description="degree of that local polynomial fit (2 keeps a climb; 1 straightens more)"
     )
     threads: int = Field(
         1,

@@ -24,11 +24,17 @@ ADEQUATE = {"side": 0.15, "height": 0.2, "wall": 0.15}
 def falls_short(aspect: str, mine: float, best: float) -> bool:
     """Whether the intended mode's candidate fails the aspect it was chosen for, so another takes over.
 
-    A route (side, height, wall) is plain in a 3 s candidate: it fails when another goes clearly further
-    that way. A manner (speed, clearance, directness) is what the mode's cost gives the whole flight, and a
+    Height and wall are plain in a 3 s candidate: they fail when another goes clearly further that way.
+    A side fails only when the candidate is not clearly on it (under 0.15 m that way, on average over the
+    horizon) while another is further: which mode swings furthest to a side in a 3 s snapshot moves with
+    the room (safe-center's wide berth round an obstacle on the axis can go further left for a moment than
+    left-hug, which keeps its wall offset), but a hug whose route crosses to the other side (its side walled
+    off) fails. A manner (speed, clearance, directness) is what the mode's cost gives the whole flight, and a
     3 s snapshot of it is noisy (a hug's path past an open stretch has more clearance than safe-center's
     for a moment): it fails only when it is plainly not doing it: less than the nominal 0.15 m gap while
     another keeps more, under 60 % of the fastest speed, or heading less than half forward."""
+    if aspect == "side":
+        return mine < ADEQUATE["side"] and best > mine + ADEQUATE["side"]
     if aspect in ADEQUATE:
         return mine < best - ADEQUATE[aspect]
     if aspect == "clearance":
