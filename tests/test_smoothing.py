@@ -73,9 +73,9 @@ def _turning_per_metre(settings, scene, esdf, window: int) -> float:
 
 
 def test_smoothing_straightens_the_candidates(settings, apartment, apartment_esdf):
-    """Same state, same seeds: the smoothed ensemble's optimal trajectories (the default, window 9 and a
-    local quadratic) turn less per metre than without (window 0). Over the language suite's frames the
-    default halves the self-intersecting candidates (README, benchmarks/candidate_legibility.py)."""
+    """Same state, same seeds: the smoothed ensemble's optimal trajectories (window 9, a local quadratic;
+    off by default) turn less per metre than without (window 0). Over the language suite's frames it
+    halves the self-intersecting candidates (README, benchmarks/candidate_legibility.py)."""
     raw = _turning_per_metre(settings, apartment, apartment_esdf, 0)
     smooth = _turning_per_metre(settings, apartment, apartment_esdf, 9)
     assert smooth < 0.8 * raw, (raw, smooth)

@@ -185,11 +185,12 @@ class PlanningConfig(BaseModel):
     yaw_rate_max_rps: float = Field(1.5, gt=0)
     bias_gamma: float = Field(0.85, gt=0, lt=1, description="gamma of eq. 11")
     smoothing_window: int = Field(
-        9,
+        0,
         ge=0,
         le=64,
         description="steps of the local fit that smooths each nominal sequence after its update (the "
-        "candidates' curls and loops, README); 0 = off",
+        "candidates' curls and loops, README); 0 = off (the default: 9 halves the curls but cost a contact "
+        "in a generated-room campaign)",
     )
     smoothing_order: int = Field(
         2, ge=0, le=4, description="degree of that local polynomial fit (2 keeps a climb; 1 straightens more)"
