@@ -57,10 +57,10 @@ planning:
   yaw_rate_max_rps: 1.5
   # gamma of eq. 11
   bias_gamma: 0.85
-  # steps of the local fit that smooths each nominal sequence after its update (the candidates' curls and loops, README); 0 = off (the default: 9 halves the curls but cost a contact in a generated-room campaign)
-  smoothing_window: 0
-  # degree of that local polynomial fit (2 keeps a climb; 1 straightens more)
-  smoothing_order: 2
+  # steps of the local fit that smooths each nominal sequence after its update (the candidates' curls and loops, README; a row whose smoothing would cut into the nominal margin keeps the update's own sequence); 0 = off
+  smoothing_window: 9
+  # degree of that local polynomial fit (1: a local line; 2 straightens less)
+  smoothing_order: 1
   # compute threads of the planner and the selector's encoder (torch, numba) per process; 1 lets concurrent vlmppi processes share the cores; 0 = the libraries' own choice
   threads: 1
   nav:

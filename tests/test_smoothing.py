@@ -73,9 +73,28 @@ def _turning_per_metre(settings, scene, esdf, window: int) -> float:
 
 
 def test_smoothing_straightens_the_candidates(settings, apartment, apartment_esdf):
-    """Same state, same seeds: the smoothed ensemble's optimal trajectories (window 9, a local quadratic;
-    off by default) turn less per metre than without (window 0). Over the language suite's frames it
-    halves the self-intersecting candidates (README, benchmarks/candidate_legibility.py)."""
+    """Same state, same seeds: the smoothed ensemble's optimal trajectories (the default: window 9, a
+    local line) turn less per metre than without (window 0). Over the language suite's frames the default
+    draws 3-5 % self-intersecting candidates against 26-28 % without (README,
+    benchmarks/candidate_legibility.py)."""
     raw = _turning_per_metre(settings, apartment, apartment_esdf, 0)
     smooth = _turning_per_metre(settings, apartment, apartment_esdf, 9)
     assert smooth < 0.8 * raw, (raw, smooth)
+
+
+def test_smoothing_never_cuts_into_the_margin_or_makes_a_plan_infeasible():
+    """keep_smoothed: a smoothed row is kept while its smallest hull gap stays at or above the nominal
+    margin (or at or above the raw row's, where that was already below it), and never when it turns a
+    feasible plan infeasible."""
+    from vlmppi.planning.smoothing import keep_smoothed
+
+    gap_smooth = np.array([0.40, 0.10, 0.05, 0.12, 0.30])
+    gap_raw = np.array([0.50, 0.30, 0.05, 0.10, 0.35])
+    feas_smooth = np.array([True, True, True, True, False])
+    feas_raw = np.array([True, True, True, True, True])
+    keep = keep_smoothed(gap_smooth, feas_smooth, gap_raw, feas_raw, margin_m=0.15)
+    # lower but above the margin | into the margin | no lower than raw | raises a low raw | infeasible
+    assert keep.tolist() == [True, False, True, True, False]
+    assert keep_smoothed(np.array([0.0]), np.array([False]), np.array([0.0]), np.array([False]), 0.15).tolist() == [
+        True
+    ]  # both infeasible, no lower: nothing to go back to

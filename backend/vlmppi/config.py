@@ -185,15 +185,15 @@ class PlanningConfig(BaseModel):
     yaw_rate_max_rps: float = Field(1.5, gt=0)
     bias_gamma: float = Field(0.85, gt=0, lt=1, description="gamma of eq. 11")
     smoothing_window: int = Field(
-        0,
+        9,
         ge=0,
         le=64,
         description="steps of the local fit that smooths each nominal sequence after its update (the "
-        "candidates' curls and loops, README); 0 = off (the default: 9 halves the curls but cost a contact "
-        "in a generated-room campaign)",
+        "candidates' curls and loops, README; a row whose smoothing would cut into the nominal margin keeps "
+        "the update's own sequence); 0 = off",
     )
     smoothing_order: int = Field(
-        2, ge=0, le=4, description="degree of that local polynomial fit (2 keeps a climb; 1 straightens more)"
+        1, ge=0, le=4, description="degree of that local polynomial fit (1: a local line; 2 straightens less)"
     )
     threads: int = Field(
         1,

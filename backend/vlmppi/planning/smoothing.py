@@ -42,3 +42,14 @@ def smooth_nominal(U: torch.Tensor, bias: torch.Tensor, S_T: torch.Tensor) -> to
     U' = (U + bias) S^T - bias. The bias is not smoothed away, only the update's noise. Any planner
     (the batched torch step, a fused kernel) applies exactly this after its update."""
     return torch.sub(torch.matmul(U + bias, S_T), bias)
+
+
+def keep_smoothed(
+    gap_smooth: np.ndarray, feasible_smooth: np.ndarray, gap_raw: np.ndarray, feasible_raw: np.ndarray, margin_m: float
+) -> np.ndarray:
+    """Per mode row, whether the smoothed sequence is kept (else the row goes back to the update's own):
+    smoothing straightens a plan, and a straighter line can cut a corner the samples kept clear. It may
+    lower the plan's smallest hull gap only while that stays at or above the nominal margin (eps_nom), and
+    never turn a feasible plan infeasible; both planners apply this after rolling out both sequences."""
+    floor = np.minimum(gap_raw, margin_m)
+    return (gap_smooth >= floor) & (feasible_smooth | ~feasible_raw)

@@ -15,7 +15,7 @@ import numpy as np
 
 from ...modes import MODES
 from ..result import PlanResult, heading_to_goal
-from ..smoothing import control_smoother
+from ..smoothing import control_smoother, keep_smoothed
 from . import kernel, noise, tables
 
 _SHARED: list = []  # the kernel's route tables last built: the planner and the query planner of a flight share them
@@ -215,15 +215,15 @@ class FusedEnsemble:
         cost = S[:, 0].astype(np.float64)
         inv_temperature, eta = f32(1.0 / self.cfg.temperature), f32(self.cfg.step_size)
         kernel.update(self.U, mean, eps, S, self.sigma, self.u_hi, inv_temperature, eta, self._w)
+        states, min_gap, feasible = self._optimal(self.U, x64, d0)
         if self._smooth_T is not None:  # planning/smoothing.smooth_nominal: U' = (U + bias) S^T - bias
+            raw, raw_plan = self.U, (states, min_gap, feasible)
             self.U = np.subtract((self.U + self.bias) @ self._smooth_T, self.bias, dtype=f32)
-        states = np.empty((self.K, self.H + 1, 7))
-        min_gap = np.empty(self.K)
-        feasible = np.empty(self.K, dtype=np.bool_)
-        kernel.optimal(
-            self.U, self.bias, self._u_hi64, x64, self.dt, self._grid, self._origin, 1.0 / self.esdf.voxel,
-            self._hi, self.radius, d0, self.cfg.collision.feasible_clearance_m, states, min_gap, feasible,
-        )  # fmt: skip
+            states, min_gap, feasible = self._optimal(self.U, x64, d0)
+            back = ~keep_smoothed(min_gap, feasible, raw_plan[1], raw_plan[2], self.cfg.collision.eps_nom_m)
+            if back.any():  # those rows fly the update's own sequence (keep_smoothed)
+                self.U[:, back] = raw[:, back]
+                states[back], min_gap[back], feasible[back] = raw_plan[0][back], raw_plan[1][back], raw_plan[2][back]
         to_go, progress = self._progress(states)
         out = PlanResult(
             modes=list(self.modes),
@@ -238,6 +238,17 @@ class FusedEnsemble:
         )
         out.compute_ms = (time.perf_counter() - t0) * 1e3
         return out
+
+    def _optimal(self, U: np.ndarray, x64: np.ndarray, d0: float):
+        """Stage 3 for the nominal U: each mode's optimal trajectory, smallest hull gap and feasibility."""
+        states = np.empty((self.K, self.H + 1, 7))
+        min_gap = np.empty(self.K)
+        feasible = np.empty(self.K, dtype=np.bool_)
+        kernel.optimal(
+            U, self.bias, self._u_hi64, x64, self.dt, self._grid, self._origin, 1.0 / self.esdf.voxel,
+            self._hi, self.radius, d0, self.cfg.collision.feasible_clearance_m, states, min_gap, feasible,
+        )  # fmt: skip
+        return states, min_gap, feasible
 
     def _progress(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each mode's cost-to-go at the planned-from state and its decrease along its optimal trajectory
