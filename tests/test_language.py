@@ -6,7 +6,6 @@ import json
 import os
 import subprocess
 import sys
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -15,6 +14,7 @@ from PIL import Image
 from conftest import ROOT
 from fake_vlm import FakeVlm, gemini_image_and_prompt, openai_image_and_prompt
 from vlmppi.config import Settings
+from vlmppi.eval.executors import process_pool
 from vlmppi.eval.trials import LANGUAGE_INSTRUCTIONS
 from vlmppi.modes import MODES
 from vlmppi.world import load_scene
@@ -42,7 +42,7 @@ def language_flights():
 
     s = Settings()
     world_for(load_scene("apartment", s.world.scenes_dir), s)
-    with ProcessPoolExecutor(max_workers=2) as ex:
+    with process_pool(2) as ex:  # spawned: this process may run GNU OpenMP already (eval/executors.py)
         return list(ex.map(_fly, jobs))
 
 
