@@ -4,6 +4,7 @@ contact but the touchdown and no faster than 0.5 m/s down; with no free floor it
 import numpy as np
 import pytest
 
+from test_routes import ROOM
 from vlmppi.config import Settings
 from vlmppi.planning.ensemble import MppiEnsemble
 from vlmppi.runtime.flight import world_for
@@ -66,17 +67,7 @@ def test_land_from_a_hold_onto_free_floor(start, moves):
         assert not (2.45 - 0.16 < x < 3.15 + 0.16 and -1.0 - 0.16 < y < 0.2 + 0.16)
 
 
-COVERED = """<mujoco model="covered">
-  <worldbody>
-    <geom name="floor" type="plane" size="8 4 0.1"/>
-    <geom name="ceiling" type="box" size="5.1 2.6 0.05" pos="4 0 3.05"/>
-    <geom name="wall_back" type="box" size="0.05 2.6 1.5" pos="-1.05 0 1.5"/>
-    <geom name="wall_front" type="box" size="0.05 2.6 1.5" pos="9.05 0 1.5"/>
-    <geom name="wall_left" type="box" size="5.1 0.05 1.5" pos="4 2.55 1.5"/>
-    <geom name="wall_right" type="box" size="5.1 0.05 1.5" pos="4 -2.55 1.5"/>
-    <geom name="slab" type="box" size="5 2.5 0.025" pos="4 0 0.6"/>
-  </worldbody>
-</mujoco>"""
+COVERED = ROOM.format(name="covered", extra='<geom name="slab" type="box" size="5 2.5 0.025" pos="4 0 0.6"/>')
 
 
 def test_land_refuses_without_free_floor_and_holds(tmp_path):

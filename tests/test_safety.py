@@ -4,6 +4,7 @@ fence that holds at its edge; and every action in the record."""
 
 import numpy as np
 
+from test_routes import ROOM
 from vlmppi.runtime.flight import fly_mode, track_arrays, world_for
 from vlmppi.runtime.records import read_record
 from vlmppi.vehicle.safety import Geofence
@@ -48,16 +49,7 @@ def test_the_planner_plans_under_the_ceiling_and_says_why_high_fly_stays_low(set
         assert "/safety" not in read_record(f.record).messages  # nothing to refuse
 
 
-EMPTY = """<mujoco model="empty">
-  <worldbody>
-    <geom name="floor" type="plane" size="8 4 0.1"/>
-    <geom name="ceiling" type="box" size="5.1 2.6 0.05" pos="4 0 3.05"/>
-    <geom name="wall_back" type="box" size="0.05 2.6 1.5" pos="-1.05 0 1.5"/>
-    <geom name="wall_front" type="box" size="0.05 2.6 1.5" pos="9.05 0 1.5"/>
-    <geom name="wall_left" type="box" size="5.1 0.05 1.5" pos="4 2.55 1.5"/>
-    <geom name="wall_right" type="box" size="5.1 0.05 1.5" pos="4 -2.55 1.5"/>
-  </worldbody>
-</mujoco>"""
+EMPTY = ROOM.format(name="empty", extra="")  # walls, floor and ceiling only
 
 
 def test_a_ceiling_refuses_the_climb_and_the_flight_goes_on_below_it(settings, tmp_path):
