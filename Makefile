@@ -9,7 +9,7 @@ SCENE  ?= apartment
 
 setup: $(VENV)/.installed
 
-$(VENV)/.installed: pyproject.toml
+$(VENV)/.installed: pyproject.toml backend/vlmppi/vehicle/betaflight/firmware.py
 	@$(PYTHON) -m uv --version >/dev/null 2>&1 || $(PYTHON) -m pip install -q uv
 	@[ -x $(BIN)/python ] || $(UV) venv -q $(VENV) -p $(PYTHON)
 	$(UV) pip install -q -p $(BIN)/python -e '.[test,ray]'

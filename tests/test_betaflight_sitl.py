@@ -99,7 +99,7 @@ def test_arm_and_a_short_flight_through_the_firmware(settings, room):
         assert not v.collided()
         figures = v.sim_figures()
         assert figures["sitl_clock"] == "lockstep"
-        assert figures["fdm_unanswered"] <= figures["sitl_boots"]  # each boot's very first packet (~1 boot in 8 stalls)
+        assert figures["fdm_unanswered"] <= figures["sitl_boots"]  # at most each boot's very first packet
         v.land()
         assert not v.status().armed and v.state().p[2] < 0.1
     finally:
@@ -154,8 +154,8 @@ def test_short_mission_flown_by_the_firmware(settings, room, capsys):
 
 def test_boot_stall_is_detected_and_recovered(settings, room):
     """A boot that stalls (here: the first SITL process frozen with SIGSTOP, a real stall) is detected,
-    killed and the SITL started again until a boot is healthy (the second, or a later one when a boot stalls
-    by itself, as about one in eight does), which arms."""
+    killed and the SITL started again until a boot is healthy (the second, or a later one should a boot stall
+    by itself), which arms."""
     from vlmppi.sim.betaflight_sitl import BetaflightSitlVehicle
 
     settings.betaflight.sitl_boot_timeout_s = 3.0

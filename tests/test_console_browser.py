@@ -23,6 +23,20 @@ ARGS = [
     "--disable-sync",
 ]
 
+# a digest of the frame the FPV <img> (an MJPEG stream) shows now
+FRAME_DIGEST = """() => {
+  const img = document.getElementById("fpv");
+  const c = document.createElement("canvas");
+  c.width = img.naturalWidth;
+  c.height = img.naturalHeight;
+  const g = c.getContext("2d");
+  g.drawImage(img, 0, 0);
+  const d = g.getImageData(0, 0, c.width, c.height).data;
+  let h = 0;
+  for (let i = 0; i < d.length; i += 7) h = (Math.imul(h, 31) + d[i]) | 0;
+  return h;
+}"""
+
 if CHROMIUM is None and os.environ.get("CI"):
     raise RuntimeError("CI must install chromium (apt-get install chromium) for the browser test")
 pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (apt-get install chromium)")
@@ -49,12 +63,13 @@ def test_the_console_page_in_chromium(tmp_path):
         expect(page.locator("#mode")).to_have_attribute("data-mode", "left_hug", timeout=60000)
         expect(page.locator("#flight-state")).to_have_attribute("data-state", "flying", timeout=30000)
 
-        # the FPV image changes while flying
-        shot1 = page.locator("#fpv").screenshot()
-        time.sleep(1.0)
-        shot2 = page.locator("#fpv").screenshot()
-        assert shot1 != shot2
-
+        # the FPV image changes while flying: two frames of the <img> the operator sees, read through a canvas
+        # (a screenshot of the page takes seconds while Chromium renders the 3D view in software, and the
+        # flight must still be on when Hold is clicked)
+        frame_a = page.evaluate(FRAME_DIGEST)
+        page.wait_for_function(f"({FRAME_DIGEST})() !== {frame_a}", timeout=10000, polling=100)
+        st = server.state()
+        assert st["flight_state"] == "flying", f"the flight ended before Hold: {st['flight_state']} at t={st['t']} s"
         page.click("#hold")
         expect(page.locator("#flight-state")).to_have_attribute("data-state", "holding", timeout=30000)
         expect(page.locator("#resume")).to_be_enabled()

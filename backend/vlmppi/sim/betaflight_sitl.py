@@ -17,7 +17,8 @@ The firmware's failure modes are handled here:
 - an FDM packet before TCP 5761 accepts can crash the firmware (its sensors are not initialised yet): the
   bridge sends none until we have connected to 5761, the firmware's main loop has answered an MSP request
   (TCP 5761 opens midway through init(); MSP is answered only once init() is done) and we told it ``go``;
-- about one boot in eight stalls (the PID loop never runs: cycle time 0): a boot is healthy once
+- a boot can stall (the PID loop never runs: cycle time 0; the stock SITL's scheduler trap did it to 5-30 %
+  of boots, patched in firmware.py; a frozen or starved process still can): a boot is healthy once
   MSP_STATUS_EX reports a cycle time > 0 and motor packets flow back; otherwise the SITL is killed and
   started again (``sitl_boot_attempts``), each restart logged;
 - the clock-ratio jumps of the stock SITL: gone, its clock is the FDM timestamps (firmware.py).
