@@ -12,9 +12,11 @@ setup: $(VENV)/.installed
 $(VENV)/.installed: pyproject.toml backend/vlmppi/vehicle/betaflight/firmware.py
 	@$(PYTHON) -m uv --version >/dev/null 2>&1 || $(PYTHON) -m pip install -q uv
 	@[ -x $(BIN)/python ] || $(UV) venv -q $(VENV) -p $(PYTHON)
-	$(UV) pip install -q -p $(BIN)/python -e '.[test,ray]'
-	@# the Betaflight SITL (--vehicle betaflight-sitl), built once into the venv; says so when no compiler exists
-	$(BIN)/python -m vlmppi.vehicle.betaflight.firmware
+	@# the Betaflight SITL (--vehicle betaflight-sitl), built once into the venv while the packages install: its
+	@# script needs only the standard library, pip and a C compiler; it says so when no compiler exists
+	$(UV) pip install -q -p $(BIN)/python pip
+	$(BIN)/python backend/vlmppi/vehicle/betaflight/firmware.py & fw=$$!; \
+	  $(UV) pip install -q -p $(BIN)/python -e '.[test,ray]'; st=$$?; wait $$fw || st=1; exit $$st
 	@touch $@
 
 test: setup

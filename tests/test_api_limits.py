@@ -201,7 +201,8 @@ SCHEMATHESIS = shutil.which("schemathesis", path=os.path.dirname(sys.executable)
 
 @pytest.mark.skipif(SCHEMATHESIS is None, reason="schemathesis is not installed (pip install -e '.[test]')")
 def test_schemathesis_finds_nothing(server, tmp_path):
-    """schemathesis' coverage and fuzzing phases, every check, 90 s: no 5xx, no status code or body the schema
+    """schemathesis' coverage and fuzzing phases, every check, 45 s (~2 300 cases here, every operation in
+    both phases; 90 s gave ~3 300 and found nothing more): no 5xx, no status code or body the schema
     does not state, no valid request refused (tests/schemathesis.toml says why a start may be), no invalid one
     taken. The MJPEG stream never ends, so it is left out; the loop is still healthy afterwards."""
     r = subprocess.run(
@@ -218,7 +219,7 @@ def test_schemathesis_finds_nothing(server, tmp_path):
             "--max-examples",
             "25",
             "--max-time",
-            "90",
+            "45",
             "--request-timeout",
             "15",
             "--seed",
