@@ -127,7 +127,6 @@ function fmt(x, unit, d = 2) { return (x === null || x === undefined) ? "—" : 
 
 function update(s) {
   last = s;
-  alive();
   $("scene-name").textContent = s.scene;
   const fs = $("flight-state");
   const why = s.flight_state === "fault" ? s.fault_reason : s.hold_reason;
@@ -309,6 +308,7 @@ function connect() {
   // only the newest snapshot is drawn: a page on a busy CPU skips stale ones instead of falling behind
   let newest = null;
   ws.onmessage = (e) => {
+    alive();  // on arrival: a snapshot drawn after the socket closed must not say the link is back
     if (newest === null) setTimeout(() => { const text = newest; newest = null; update(JSON.parse(text)); }, 0);
     newest = e.data;
   };
