@@ -98,3 +98,17 @@ def test_smoothing_never_cuts_into_the_margin_or_makes_a_plan_infeasible():
     assert keep_smoothed(np.array([0.0]), np.array([False]), np.array([0.0]), np.array([False]), 0.15).tolist() == [
         True
     ]  # both infeasible, no lower: nothing to go back to
+
+
+def test_the_refused_rows_get_their_raw_plan_back():
+    """raw_rows_back: the rows keep_smoothed refuses take the raw plan's states, gap and feasibility in
+    place; the kept rows keep the smoothed ones; the mask names the refused rows."""
+    from vlmppi.planning.smoothing import raw_rows_back
+
+    states, raw_states = np.zeros((3, 4, 7)), np.ones((3, 4, 7))
+    plan = (states, np.array([0.40, 0.05, 0.30]), np.array([True, True, False]))
+    raw_plan = (raw_states, np.array([0.50, 0.30, 0.35]), np.array([True, True, True]))
+    back = raw_rows_back(plan, raw_plan, margin_m=0.15)
+    assert back.tolist() == [False, True, True]
+    assert (states[0] == 0).all() and (states[1:] == 1).all()
+    assert plan[1].tolist() == [0.40, 0.30, 0.35] and plan[2].tolist() == [True, True, True]

@@ -23,7 +23,7 @@ from .dynamics import rollout, sum_components
 from .guides import EnsembleGuide
 from .memory import tune_allocator
 from .result import PlanResult, heading_to_goal  # noqa: F401  (heading_to_goal: callers import it from here)
-from .smoothing import control_smoother, keep_smoothed, smooth_nominal
+from .smoothing import control_smoother, raw_rows_back, smooth_nominal
 
 tune_allocator()
 
@@ -305,11 +305,10 @@ class MppiEnsemble:
             raw_plan = self._optimal(x64)
             self.U = smooth_nominal(self.U, self.bias, self._smooth_T)
             states, min_gap, feasible = self._optimal(x64)
-            back = ~keep_smoothed(min_gap, feasible, raw_plan[1], raw_plan[2], self.cfg.collision.eps_nom_m)
+            back = raw_rows_back((states, min_gap, feasible), raw_plan, self.cfg.collision.eps_nom_m)
             if back.any():  # those rows fly the update's own sequence (keep_smoothed)
                 rows = torch.as_tensor(np.flatnonzero(back), device=self.U.device)
                 self.U[:, rows] = raw[:, rows]
-                states[back], min_gap[back], feasible[back] = raw_plan[0][back], raw_plan[1][back], raw_plan[2][back]
         else:
             states, min_gap, feasible = self._optimal(x64)
         to_go, progress = self._progress(states)

@@ -53,3 +53,12 @@ def keep_smoothed(
     never turn a feasible plan infeasible; both planners apply this after rolling out both sequences."""
     floor = np.minimum(gap_raw, margin_m)
     return (gap_smooth >= floor) & (feasible_smooth | ~feasible_raw)
+
+
+def raw_rows_back(plan: tuple, raw_plan: tuple, margin_m: float) -> np.ndarray:
+    """The rows keep_smoothed refuses: their raw plan (states, min_gap, feasible) copied into ``plan`` in
+    place; returns those rows' mask, for the planner to put their raw sequence back into U."""
+    back = ~keep_smoothed(plan[1], plan[2], raw_plan[1], raw_plan[2], margin_m)
+    for smoothed, raw in zip(plan, raw_plan, strict=True):
+        smoothed[back] = raw[back]
+    return back

@@ -15,7 +15,7 @@ import numpy as np
 
 from ...modes import MODES
 from ..result import PlanResult, heading_to_goal
-from ..smoothing import control_smoother, keep_smoothed
+from ..smoothing import control_smoother, raw_rows_back
 from . import kernel, noise, tables
 
 _SHARED: list = []  # the kernel's route tables last built: the planner and the query planner of a flight share them
@@ -220,10 +220,8 @@ class FusedEnsemble:
             raw, raw_plan = self.U, (states, min_gap, feasible)
             self.U = np.subtract((self.U + self.bias) @ self._smooth_T, self.bias, dtype=f32)
             states, min_gap, feasible = self._optimal(self.U, x64, d0)
-            back = ~keep_smoothed(min_gap, feasible, raw_plan[1], raw_plan[2], self.cfg.collision.eps_nom_m)
-            if back.any():  # those rows fly the update's own sequence (keep_smoothed)
-                self.U[:, back] = raw[:, back]
-                states[back], min_gap[back], feasible[back] = raw_plan[0][back], raw_plan[1][back], raw_plan[2][back]
+            back = raw_rows_back((states, min_gap, feasible), raw_plan, self.cfg.collision.eps_nom_m)
+            self.U[:, back] = raw[:, back]  # those rows fly the update's own sequence (keep_smoothed)
         to_go, progress = self._progress(states)
         out = PlanResult(
             modes=list(self.modes),
