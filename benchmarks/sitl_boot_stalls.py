@@ -21,7 +21,7 @@ import subprocess
 import tempfile
 import time
 
-from vlmppi.sim.betaflight_sitl import MSP_PORT
+from vlmppi.sim.betaflight_sitl import connect_msp, wait_for_main_loop
 from vlmppi.vehicle.betaflight import fc, msp
 from vlmppi.vehicle.betaflight.firmware import find_binary
 
@@ -33,21 +33,8 @@ def boot_once(binary: str, settle_s: float, timeout_s: float = 15.0) -> fc.FcSta
     )
     client = None
     try:
-        deadline = time.monotonic() + timeout_s
-        while client is None:
-            try:
-                client = msp.MspClient.connect(f"tcp:127.0.0.1:{MSP_PORT}")
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise RuntimeError(f"the SITL's TCP {MSP_PORT} did not accept in {timeout_s:.0f} s") from None
-                time.sleep(0.05)
-        while True:
-            try:
-                client.request(msp.MSP_API_VERSION, timeout_s=0.3)
-                break
-            except msp.MspError:
-                if time.monotonic() > deadline:
-                    raise RuntimeError("the SITL's main loop did not answer MSP") from None
+        client = connect_msp(proc, timeout_s)  # the rig's own boot steps (sim/betaflight_sitl.py)
+        wait_for_main_loop(client, timeout_s)
         time.sleep(settle_s)
         return fc.decode_status_ex(client.request(msp.MSP_STATUS_EX, timeout_s=1.0))
     finally:

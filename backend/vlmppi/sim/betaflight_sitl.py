@@ -121,6 +121,33 @@ def ground_below(model: mujoco.MjModel, data: mujoco.MjData, p: np.ndarray, excl
     return float(p[2] - dist)
 
 
+def connect_msp(sitl: subprocess.Popen, timeout_s: float) -> msp.MspClient:
+    """An MSP client on the booting SITL process ``sitl``'s TCP 5761, retried until it accepts."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        if sitl.poll() is not None:
+            raise SitlError(f"the SITL exited with code {sitl.returncode} while booting")
+        try:
+            return msp.MspClient.connect(f"tcp:127.0.0.1:{MSP_PORT}")
+        except OSError:
+            if time.monotonic() > deadline:
+                raise SitlError(f"the SITL's TCP {MSP_PORT} did not accept in {timeout_s:.0f} s") from None
+            time.sleep(0.05)
+
+
+def wait_for_main_loop(client: msp.MspClient, timeout_s: float) -> None:
+    """TCP 5761 accepts midway through the firmware's init(); an MSP answer comes from the scheduler,
+    which runs only once init() is done. FDM packets go out after that, never during init."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            client.request(msp.MSP_API_VERSION, timeout_s=0.3)
+            return
+        except msp.MspError as e:
+            if time.monotonic() > deadline:
+                raise SitlError(f"the SITL accepted TCP {MSP_PORT} but its main loop does not answer ({e})") from None
+
+
 class SitlRig:
     """The SITL process and the physics bridge, booted healthy. ``client`` is the MSP link (TCP 5761)."""
 
@@ -245,32 +272,6 @@ class SitlRig:
             preexec_fn=_die_with_parent(),
         )
 
-    def _connect_msp(self, timeout_s: float) -> msp.MspClient:
-        deadline = time.monotonic() + timeout_s
-        while True:
-            if self.sitl.poll() is not None:
-                raise SitlError(f"the SITL exited with code {self.sitl.returncode} while booting")
-            try:
-                return msp.MspClient.connect(f"tcp:127.0.0.1:{MSP_PORT}")
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise SitlError(f"the SITL's TCP {MSP_PORT} did not accept in {timeout_s:.0f} s") from None
-                time.sleep(0.05)
-
-    def _wait_for_main_loop(self, client: msp.MspClient, timeout_s: float) -> None:
-        """TCP 5761 accepts midway through the firmware's init(); an MSP answer comes from the scheduler,
-        which runs only once init() is done. FDM packets go out after that, never during init."""
-        deadline = time.monotonic() + timeout_s
-        while True:
-            try:
-                client.request(msp.MSP_API_VERSION, timeout_s=0.3)
-                return
-            except msp.MspError as e:
-                if time.monotonic() > deadline:
-                    raise SitlError(
-                        f"the SITL accepted TCP {MSP_PORT} but its main loop does not answer ({e})"
-                    ) from None
-
     def boot_is_healthy(self, client: msp.MspClient, timeout_s: float) -> tuple[bool, str]:
         """The PID loop runs (cycle time > 0) and motor packets come back for our FDM packets."""
         deadline = time.monotonic() + timeout_s
@@ -299,8 +300,8 @@ class SitlRig:
                 self.on_launch(self.boot_attempts, self.sitl)
             client = None
             try:
-                client = self._connect_msp(timeout_s=self.cfg.sitl_boot_timeout_s + 4.0)
-                self._wait_for_main_loop(client, timeout_s=5.0)
+                client = connect_msp(self.sitl, timeout_s=self.cfg.sitl_boot_timeout_s + 4.0)
+                wait_for_main_loop(client, timeout_s=5.0)
                 self._tell_bridge("go")  # only now: FDM during the firmware's init can crash or stall it
                 ok, why = self.boot_is_healthy(client, self.cfg.sitl_boot_timeout_s)
             except SitlError as e:
