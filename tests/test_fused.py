@@ -220,7 +220,7 @@ def test_fused_step_matches_the_reference_on_the_same_samples(
     s, esdf, m = _world(where, settings, apartment, apartment_esdf, bent_room, goal_z or 1.0)
     cfg = _planning(s, routed, smoothing)
     if smoothing:  # the case would prove nothing if the smoother were the identity
-        assert FusedEnsemble(cfg, s.modes, esdf, m, 0.16, modes=modes, num_samples=N, horizon=H)._smooth_T is not None
+        assert FusedEnsemble(cfg, s.modes, esdf, m, 0.16, modes=modes, num_samples=N, horizon=H)._smooth_T.shape[0] > 0
     r = s.vehicle.radius_m
     kw = dict(modes=modes, num_samples=N, horizon=H)
     ens = MppiEnsemble(cfg, s.modes, esdf, m, r, **kw)

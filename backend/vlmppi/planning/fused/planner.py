@@ -15,7 +15,7 @@ import numpy as np
 
 from ...modes import MODES
 from ..result import PlanResult, heading_to_goal
-from ..smoothing import control_smoother, raw_rows_back
+from ..smoothing import control_smoother
 from . import kernel, noise, tables
 
 _SHARED: list = []  # the kernel's route tables last built: the planner and the query planner of a flight share them
@@ -81,10 +81,12 @@ class FusedEnsemble:
         self._grid = np.asarray(esdf.grid, dtype=np.float32)
         self._origin = np.asarray(esdf.origin, dtype=np.float64)
         self._hi = np.asarray(esdf.shape - 1 - 1e-4, dtype=np.float64)
+        self._inv_voxel = 1.0 / float(esdf.voxel)
+        self._goal = np.asarray(mission.goal, dtype=np.float64)
         self._grid_shape = np.asarray(esdf.grid.shape, dtype=np.int64)
         self.U = np.zeros((4, K, H), dtype=f32)  # learned on top of the bias
         smoother = control_smoother(H, cfg.smoothing_window, cfg.smoothing_order)
-        self._smooth_T = None if cfg.smoothing_window <= 1 else np.ascontiguousarray(smoother.T, dtype=f32)
+        self._smooth_T = np.zeros((0, 0), f32) if cfg.smoothing_window <= 1 else np.ascontiguousarray(smoother.T, f32)
         self._mean = np.empty((4, K, H), dtype=f32)
         self._eps = np.empty((4, K, H, N), dtype=f32)
         self._S = np.empty((K, N), dtype=f32)
@@ -201,28 +203,29 @@ class FusedEnsemble:
                 self.shift(now_s - self._last_time)
             self._last_time = now_s
         x64 = np.asarray(state, dtype=np.float64)
-        d0 = self.esdf.distance_at(x64[0:3])
+        d0 = kernel.esdf_distance64(x64[0], x64[1], x64[2], self._grid, self._origin, self._inv_voxel, self._hi)
         routed = self.route_tables is not None
         if routed:
             self._route_bias(x64[0:3])
         eps = self.draw_noise() if eps is None else np.ascontiguousarray(np.swapaxes(eps, 2, 3), dtype=f32)
         mean = np.add(self.U, self.bias, out=self._mean)
         S = self._S
-        kernel.score(
+        inv_temperature, eta = f32(1.0 / self.cfg.temperature), f32(self.cfg.step_size)
+        kernel.score_update(
             x64.astype(f32), mean, eps, self.sigma, self.u_hi, self.coef, self.per_step, self.const,
             self._cells, self._frame, f32(d0), f32(x64[2]), routed, *self._route_arrays, S,
+            self.U, inv_temperature, eta, self._w,
         )  # fmt: skip
         cost = S[:, 0].astype(np.float64)
-        inv_temperature, eta = f32(1.0 / self.cfg.temperature), f32(self.cfg.step_size)
-        kernel.update(self.U, mean, eps, S, self.sigma, self.u_hi, inv_temperature, eta, self._w)
-        states, min_gap, feasible = self._optimal(self.U, x64, d0)
-        if self._smooth_T is not None:  # planning/smoothing.smooth_nominal: U' = (U + bias) S^T - bias
-            raw, raw_plan = self.U, (states, min_gap, feasible)
-            self.U = np.subtract((self.U + self.bias) @ self._smooth_T, self.bias, dtype=f32)
-            states, min_gap, feasible = self._optimal(self.U, x64, d0)
-            back = raw_rows_back((states, min_gap, feasible), raw_plan, self.cfg.collision.eps_nom_m)
-            self.U[:, back] = raw[:, back]  # those rows fly the update's own sequence (keep_smoothed)
-        to_go, progress = self._progress(states)
+        K = self.K
+        states, min_gap, feasible = np.empty((K, self.H + 1, 7)), np.empty(K), np.empty(K, dtype=np.bool_)
+        to_go, progress = np.empty(K), np.empty(K)
+        kernel.finish(
+            self.U, self.bias, self._smooth_T, self._u_hi64, x64, self.dt, self._grid, self._origin,
+            self._inv_voxel, self._hi, self.radius, d0, self.cfg.collision.feasible_clearance_m,
+            self.cfg.collision.eps_nom_m, routed, self._route_arrays[0], self._grid_shape, float(self.esdf.voxel),
+            self._goal, states, min_gap, feasible, to_go, progress,
+        )  # fmt: skip
         out = PlanResult(
             modes=list(self.modes),
             states=states,
@@ -236,27 +239,3 @@ class FusedEnsemble:
         )
         out.compute_ms = (time.perf_counter() - t0) * 1e3
         return out
-
-    def _optimal(self, U: np.ndarray, x64: np.ndarray, d0: float):
-        """Stage 3 for the nominal U: each mode's optimal trajectory, smallest hull gap and feasibility."""
-        states = np.empty((self.K, self.H + 1, 7))
-        min_gap = np.empty(self.K)
-        feasible = np.empty(self.K, dtype=np.bool_)
-        kernel.optimal(
-            U, self.bias, self._u_hi64, x64, self.dt, self._grid, self._origin, 1.0 / self.esdf.voxel,
-            self._hi, self.radius, d0, self.cfg.collision.feasible_clearance_m, states, min_gap, feasible,
-        )  # fmt: skip
-        return states, min_gap, feasible
-
-    def _progress(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Each mode's cost-to-go at the planned-from state and its decrease along its optimal trajectory
-        (MppiEnsemble._progress)."""
-        rt = self.route_tables
-        if rt is None:
-            dist = np.linalg.norm(states[:, [0, -1], 0:3] - self.mission.goal, axis=-1)
-            return dist[:, 0], dist[:, 0] - dist[:, 1]
-        v = np.empty((self.K, 2))
-        kernel.route_values(
-            self._route_arrays[0], self._grid_shape, self.esdf.origin, float(self.esdf.voxel), states, v
-        )
-        return v[:, 0], v[:, 0] - v[:, 1]
