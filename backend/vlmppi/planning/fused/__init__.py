@@ -6,6 +6,11 @@ not by the files it calls into, so a kernel could run stale code of terms.py aft
 cache lives in a folder named by a hash of this package's sources instead
 (``$XDG_CACHE_HOME/vlmppi/numba/<hash>``, or under NUMBA_CACHE_DIR when that is set).
 
+On a CPU with AVX-512 the kernels are compiled for 512-bit vectors: LLVM's tuning for Intel's
+server cores asks for 256-bit ones (``prefer-256-bit``, against the clock penalty of AVX-512 on
+Skylake-X), which here made the step slower (``vector_features``). A NUMBA_CPU_FEATURES of the
+user's own wins.
+
 ``available()`` says whether the backend can run here (numba importable).
 """
 
@@ -29,9 +34,30 @@ def _cache_dir() -> Path:
     return Path(root) / h.hexdigest()[:16]
 
 
+def vector_features() -> str | None:
+    """numba's CPU features for this host with 512-bit vectors allowed, or None (no AVX-512, or the
+    host's features unknown): the host's own features plus ``-prefer-256-bit``. Measured on 2 cores of
+    an AVX-512 Xeon (`python benchmarks/vector_width.py`, 3 rounds): the step 1.14x (6x128x32) and
+    1.18x (6x1024x64) as fast as with 256-bit vectors, the noise 1.35x."""
+    try:
+        import llvmlite.binding as llvm
+
+        features = llvm.get_host_cpu_features().flatten()
+    except Exception:  # an LLVM that cannot tell (some virtual machines): keep numba's default
+        return None
+    if "+avx512f" not in features.split(","):
+        return None
+    return features + ",-prefer-256-bit"
+
+
 def _configure_numba() -> None:
     import numba
 
+    if os.environ.get("NUMBA_CPU_FEATURES") is None and os.environ.get("NUMBA_CPU_NAME") is None:
+        features = vector_features()
+        if features is not None:  # read when numba builds its target machine, at the first compilation
+            os.environ["NUMBA_CPU_FEATURES"] = features  # and in the processes this one starts
+            numba.config.CPU_FEATURES = features
     path = _cache_dir()
     try:
         path.mkdir(parents=True, exist_ok=True)
