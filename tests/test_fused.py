@@ -207,6 +207,7 @@ def _random_nominal(ens, fu, g):
         ("apartment", True, None, 128, 32, 1.0, 9),  # planning/smoothing.py after the update
         ("bent_room", True, [5, 3], 64, 32, None, 9),
         ("apartment", False, [0], 32, 20, 1.2, 5),
+        ("apartment", True, [1, 4], 200, 24, 1.0, 9),  # two blocks of stage 1 (kernel.BLOCK), the second partial
     ],
 )
 def test_fused_step_matches_the_reference_on_the_same_samples(
