@@ -369,3 +369,35 @@ def test_each_modes_candidate_keeps_its_side_on_every_seed(settings, apartment, 
             assert not falls_short("side", sign * side[row], (sign * side).max()), (seed, row, side)
         sides.append(np.sign(side[[0, 5]]))  # shortest and aggressive: the side their routes take
     assert (np.array(sides) == sides[0]).all(), sides
+
+
+def test_kernels_compile_for_512_bit_vectors_where_the_cpu_has_avx512_unless_the_user_chose():
+    """planning/fused/__init__: the host's features plus -prefer-256-bit on an AVX-512 CPU (set before
+    numba's first compilation, and passed on to the processes this one starts), numba's default
+    elsewhere, and a NUMBA_CPU_FEATURES of the user's own left alone. In fresh processes: the choice
+    is made once per process, at import."""
+    import os
+    import subprocess
+    import sys
+
+    import llvmlite.binding as llvm
+
+    probe = (
+        "import os, numba, vlmppi.planning.fused; "
+        "print(numba.config.CPU_FEATURES); print(os.environ.get('NUMBA_CPU_FEATURES'))"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CPU_FEATURES", "NUMBA_CPU_NAME")}
+
+    def run(**extra):
+        done = subprocess.run([sys.executable, "-c", probe], env={**env, **extra}, capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        return done.stdout.split("\n")[:2]
+
+    in_numba, in_env = run()
+    host = llvm.get_host_cpu_features().flatten()
+    if "+avx512f" in host.split(","):
+        assert in_numba == in_env == host + ",-prefer-256-bit"
+    else:
+        assert in_numba == in_env == "None"
+    mine = host.replace("+avx2", "-avx2") if "+avx2" in host else host + ",-avx2"  # any string of the user's
+    assert run(NUMBA_CPU_FEATURES=mine) == [mine, mine]
