@@ -91,7 +91,7 @@ def measure(scene_name: str, trials: int, out: Path | None) -> dict:
                 drawn = drawn_polylines(pts, feas, f["R"], f["p"], cam, f.get("depth"))
                 records += legibility.frame_legibility(drawn, pts)
                 if out is not None and i == 0 and f["frame"].overlay is not None:
-                    save_png(f["frame"].overlay, out / f"{scene_name}_{key}_t{f['t']:05.2f}.png")
+                    save_png(f["frame"].overlay, out / f"{scene.name}_{key}_t{f['t']:05.2f}.png")  # a path's too
     return {
         "scene": scene_name,
         "flights": len(flights),
