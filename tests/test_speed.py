@@ -62,6 +62,7 @@ def test_bench_reports_fused_and_reference_in_one_run():
     assert res["paper_size"]["state_steps_per_s"] > 0 and res["fused_speedup"]["paper_size"] > 0
     assert 0 < res["startup_s"] < 600
     assert res["threads"] == 1  # the default: one compute thread per process
+    assert res["vectors"] in ("512-bit", "numba's default")  # what the fused kernels were compiled for
     if (os.cpu_count() or 1) > 1:  # and the same step with every core
         for key in ("paper_size_all_cores", "large_all_cores"):
             assert res[key]["threads"] == os.cpu_count() and res[key]["backend"] == "fused", res[key]

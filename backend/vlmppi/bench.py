@@ -116,6 +116,11 @@ def run_bench(iterations: int = 200, scene_name: str = "apartment", flight: bool
     res["separate_over_batched"] = round(statistics.median(separate) / res["paper_size"]["median_ms"], 2)
     res["threads"] = settings.planning.threads
     res["device"] = settings.planning.device
+    if default == "fused":  # which vectors the kernels were compiled for (planning/fused/__init__.py)
+        import numba
+
+        features = numba.config.CPU_FEATURES or ""
+        res["vectors"] = "512-bit" if "-prefer-256-bit" in features.split(",") else "numba's default"
     if flight:
         t0 = time.perf_counter()
         f = fly_mode(settings, scene, 1, seed=0, esdf=esdf)  # safe_center: the longest of the modes
