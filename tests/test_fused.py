@@ -401,3 +401,31 @@ def test_kernels_compile_for_512_bit_vectors_where_the_cpu_has_avx512_unless_the
         assert in_numba == in_env == "None"
     mine = host.replace("+avx2", "-avx2") if "+avx2" in host else host + ",-avx2"  # any string of the user's
     assert run(NUMBA_CPU_FEATURES=mine) == [mine, mine]
+
+
+def test_the_kernel_cache_is_keyed_by_every_file_the_kernels_import():
+    """planning/fused/__init__: numba keys a cached kernel by its own file only, so the cache folder is
+    named by a hash of the kernels' sources; a file they import from the package (kernel.finish compiles
+    smoothing.keep_smoothed) must be hashed too, or a change to it would run stale machine code. The
+    modes are read by tables.py at import, in Python, and compiled into nothing."""
+    import ast
+    from pathlib import Path
+
+    from vlmppi.planning import fused
+
+    here = Path(fused.__file__).parent
+    hashed = {(here / name).resolve() for name in fused._SOURCES}
+    not_compiled = {(here / "../../modes").resolve()}
+    for source in [p for p in hashed if p.parent == here]:  # the kernels' files (the others' imports are Python)
+        for node in ast.walk(ast.parse(source.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level:
+                base = source.parent
+                for _ in range(node.level - 1):
+                    base = base.parent
+                target = base.joinpath(*(node.module or "").split(".")) if node.module else base
+                names = [target / f"{a.name}.py" for a in node.names] if not node.module else []
+                for path in names or [target.with_suffix(".py"), target]:
+                    if path.resolve() in not_compiled or path.is_dir():
+                        continue
+                    if path.exists():
+                        assert path.resolve() in hashed, f"{source.name} imports {path}: add it to _SOURCES"

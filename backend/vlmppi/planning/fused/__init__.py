@@ -20,7 +20,7 @@ import hashlib
 import os
 from pathlib import Path
 
-_SOURCES = ("noise.py", "tables.py", "terms.py", "kernel.py")
+_SOURCES = ("noise.py", "tables.py", "terms.py", "kernel.py", "../smoothing.py")  # kernel.finish compiles keep_smoothed
 
 
 def _cache_dir() -> Path:
