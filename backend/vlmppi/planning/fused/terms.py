@@ -16,6 +16,9 @@ import math
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
 
 from . import tables as T
 
@@ -40,6 +43,27 @@ def cos32(x):
     return f32(1.0) - f32(2.0) * s * s
 
 
+@intrinsic
+def load(typingctx, arr, idx):
+    """arr[idx] of a 1-D C-contiguous array at an index the caller keeps in range (the lookups clamp
+    their cell to the grid): one load, without numba's wraparound of negative indices (a compare and
+    a select per access: 1.5x the time of a loop of two trilinear lookups alone, about 5 % of the
+    6x128x32 step; the same bits either way). Anything but a 1-D C array and an integer index does not
+    compile."""
+    if not (isinstance(arr, types.Array) and arr.ndim == 1 and arr.layout == "C" and isinstance(idx, types.Integer)):
+        return None
+    signed = idx.signed
+
+    def codegen(context, builder, sig, args):
+        data = context.make_array(sig.args[0])(context, builder, args[0]).data
+        i = args[1]
+        if i.type.width < 64:
+            i = builder.sext(i, ir.IntType(64)) if signed else builder.zext(i, ir.IntType(64))
+        return builder.load(builder.gep(data, [i], inbounds=True))
+
+    return arr.dtype(arr, idx), codegen
+
+
 @jit
 def positive(x):
     return max(x, f32(0.0))
@@ -51,10 +75,13 @@ def trilinear(grid, i, j, k, fx, fy, fz, frame):
     ESDF's, or a cost-to-go on the same cells): lerps along x, then y, then z, as the torch tables."""
     sx, sy = np.int32(frame[7]), np.int32(frame[8])
     r = i * sx + j * sy + k  # corner (0, 0, 0); the others at +1 (z), +sy (y), +sx (x)
-    x00 = grid[r] + fx * (grid[r + sx] - grid[r])
-    x01 = grid[r + 1] + fx * (grid[r + sx + 1] - grid[r + 1])
-    x10 = grid[r + sy] + fx * (grid[r + sx + sy] - grid[r + sy])
-    x11 = grid[r + sy + 1] + fx * (grid[r + sx + sy + 1] - grid[r + sy + 1])
+    g000, g100, g001, g101 = load(grid, r), load(grid, r + sx), load(grid, r + 1), load(grid, r + sx + 1)
+    g010, g110 = load(grid, r + sy), load(grid, r + sx + sy)
+    g011, g111 = load(grid, r + sy + 1), load(grid, r + sx + sy + 1)
+    x00 = g000 + fx * (g100 - g000)
+    x01 = g001 + fx * (g101 - g001)
+    x10 = g010 + fx * (g110 - g010)
+    x11 = g011 + fx * (g111 - g011)
     y0 = x00 + fy * (x10 - x00)
     y1 = x01 + fy * (x11 - x01)
     return y0 + fz * (y1 - y0)
@@ -108,11 +135,12 @@ def route_frame(px, py, pz, grid, V, E, M, frame, cst):
     dist = trilinear(V, i, j, k, fx, fy, fz, frame)
     s2 = np.int32(frame[9])  # the padded horizontal grid's x stride
     r2 = i * s2 + j
-    e_y0 = E[r2] + fx * (E[r2 + s2] - E[r2])
-    e_y1 = E[r2 + 1] + fx * (E[r2 + s2 + 1] - E[r2 + 1])
+    e00, e10, e01, e11 = load(E, r2), load(E, r2 + s2), load(E, r2 + 1), load(E, r2 + s2 + 1)
+    e_y0 = e00 + fx * (e10 - e00)
+    e_y1 = e01 + fx * (e11 - e01)
     e0 = e_y0 + fy * (e_y1 - e_y0)
     c = (i * np.int32(frame[10]) + j) * 4  # the cell's means: z_route, hx, hy, slope
-    z_axis, hx, hy, slope = M[c], M[c + 1], M[c + 2], M[c + 3]
+    z_axis, hx, hy, slope = load(M, c), load(M, c + 1), load(M, c + 2), load(M, c + 3)
     gx, gy = cst[T.C_GOAL_X] - px, cst[T.C_GOAL_Y] - py
     dist_h = math.sqrt(gx * gx + gy * gy)
     inv_g = f32(1.0) / math.sqrt(f32(1.0) + slope * slope)
