@@ -259,3 +259,29 @@ def test_control_needs_a_token_off_loopback():
     with ConsoleServer("--time-scale", "3", host="0.0.0.0", env={"VLMPPI_TOKEN": ""}) as s:
         r = httpx.post(s.url + "/api/mission/start", json={})
         assert r.status_code == 403 and "watch" in r.json()["detail"]
+
+
+def test_the_fpv_has_a_frame_before_anyone_asks_and_a_busy_loop_does_not_hide_it(tmp_path):
+    """The loop renders one FPV frame as it starts, watched or not, so /api/fpv.jpg answers with the
+    latest frame at once even while the loop thread is busy for longer than the request waits (it gave
+    a 503 "no FPV frame yet" when its first request met the loop building a new mission's routes)."""
+    from vlmppi.config import Settings
+    from vlmppi.runtime.service import MissionService
+
+    s = Settings()
+    s.record.enabled = False
+    service = MissionService(s, scene="apartment", selector="offline")
+    service.start_thread()
+    try:
+        fid, frame = service.wait_frame(0, timeout=30)  # waiting is not asking: nobody watches the FPV
+        assert frame is not None and fid >= 1
+        assert Image.open(io.BytesIO(frame)).size == (s.camera.width, s.camera.height)
+        busy = threading.Thread(target=service.call, args=(lambda: time.sleep(3.0),), kwargs={"timeout": 10})
+        busy.start()
+        time.sleep(0.2)  # the loop thread is in the command now
+        t0 = time.monotonic()
+        fid2, frame2 = service.latest_frame()
+        assert frame2 is not None and fid2 >= fid and time.monotonic() - t0 < 0.5
+        busy.join()
+    finally:
+        service.stop()

@@ -275,8 +275,11 @@ class MissionService(FrameSource):
     # --- FPV ----------------------------------------------------------------------------------------
 
     def _maybe_render(self) -> None:
+        """Render the FPV while someone watches it, and once at the start whoever does: /api/fpv.jpg
+        then always has a frame to answer with (the latest, its X-Frame-Id says which), even while the
+        loop thread is busy for longer than the request waits (a new mission's routes, a planner built)."""
         now = time.monotonic()
-        if not self.fpv_wanted() or now < self._last_render + self.fpv_period:
+        if not (self.fpv_wanted() or self._frame_id == 0) or now < self._last_render + self.fpv_period:
             return
         # keep a steady schedule (not "period after the last one"), without bursts after a pause
         self._last_render = max(self._last_render + self.fpv_period, now - self.fpv_period)
