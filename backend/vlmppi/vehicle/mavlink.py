@@ -79,6 +79,7 @@ class MavlinkVehicle:
         self._hb: dict | None = None
         self._last_hb = None
         self._last_rx = None
+        self._first_rx = 0.0  # when the first message of the target came (the rate's window is no older)
         self._rx_times: collections.deque = collections.deque(maxlen=2000)
         self._odom = None  # (stamp_s, p_w, v_w, R_w, rx_time) from ODOMETRY
         self._lpos = None  # (stamp_s, p_w, v_w, rx_time) from LOCAL_POSITION_NED
@@ -179,6 +180,8 @@ class MavlinkVehicle:
                 return
         if src[0] != self.target_system:
             return
+        if self._last_rx is None:
+            self._first_rx = now
         self._last_rx = now
         self._rx_times.append(now)
         if kind == "HEARTBEAT":
@@ -566,6 +569,9 @@ class MavlinkVehicle:
         rx_age = None if self._last_rx is None else now - self._last_rx
         while self._rx_times and now - self._rx_times[0] > 2.0:
             self._rx_times.popleft()
+        # the last 2 s, or the time since the first message when the link is younger (it read half the rate
+        # a second after connecting)
+        window = 2.0 if self._last_rx is None else min(2.0, max(now - self._first_rx, 0.5))
         flags = []
         if self.landed_state is not None:
             flags.append(
@@ -581,7 +587,7 @@ class MavlinkVehicle:
             autopilot_mode=self.mode,
             link_ok=rx_age is not None and rx_age < self.link_timeout_s,
             heartbeat_age_s=hb_age,
-            message_rate_hz=round(len(self._rx_times) / 2.0, 1),
+            message_rate_hz=round(len(self._rx_times) / window, 1),
             odometry_age_s=None if self._fresh_rx is None else round(now - self._fresh_rx, 3),
             battery_v=self.battery_v,
             battery_pct=self.battery_pct,
