@@ -19,6 +19,8 @@ import statistics
 import subprocess
 import sys
 
+from vlmppi.planning.fused import host_features
+
 _CHILD = r"""
 import json, statistics, time
 import numpy as np
@@ -51,12 +53,6 @@ print(json.dumps(out))
 """
 
 
-def host_features() -> str:
-    import llvmlite.binding as llvm
-
-    return llvm.get_host_cpu_features().flatten()
-
-
 def run(width: int) -> dict:
     env = dict(os.environ, OMP_NUM_THREADS="1", NUMBA_NUM_THREADS="1")
     env.pop("NUMBA_CPU_FEATURES", None)
@@ -70,7 +66,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
-    if "+avx512f" not in host_features().split(","):
+    if "+avx512f" not in (host_features() or "").split(","):
         sys.exit("this CPU has no AVX-512: vlmppi keeps numba's default vectors here, nothing to compare")
     runs: dict[int, list[dict]] = {256: [], 512: []}
     for r in range(args.rounds):

@@ -380,7 +380,7 @@ def test_kernels_compile_for_512_bit_vectors_where_the_cpu_has_avx512_unless_the
     import subprocess
     import sys
 
-    import llvmlite.binding as llvm
+    from vlmppi.planning.fused import host_features
 
     probe = (
         "import os, numba, vlmppi.planning.fused; "
@@ -394,7 +394,7 @@ def test_kernels_compile_for_512_bit_vectors_where_the_cpu_has_avx512_unless_the
         return done.stdout.split("\n")[:2]
 
     in_numba, in_env = run()
-    host = llvm.get_host_cpu_features().flatten()
+    host = host_features()
     if "+avx512f" in host.split(","):
         assert in_numba == in_env == host + ",-prefer-256-bit"
     else:
@@ -413,19 +413,18 @@ def test_the_kernel_cache_is_keyed_by_every_file_the_kernels_import():
 
     from vlmppi.planning import fused
 
+    def module_file(base: Path, dotted: str) -> Path:
+        p = base.joinpath(*dotted.split("."))
+        return (p / "__init__.py" if p.is_dir() else p.with_suffix(".py")).resolve()
+
     here = Path(fused.__file__).parent
     hashed = {(here / name).resolve() for name in fused._SOURCES}
-    not_compiled = {(here / "../../modes").resolve()}
+    not_compiled = {module_file(here.parent.parent, "modes")}
     for source in [p for p in hashed if p.parent == here]:  # the kernels' files (the others' imports are Python)
         for node in ast.walk(ast.parse(source.read_text())):
             if isinstance(node, ast.ImportFrom) and node.level:
-                base = source.parent
-                for _ in range(node.level - 1):
-                    base = base.parent
-                target = base.joinpath(*(node.module or "").split(".")) if node.module else base
-                names = [target / f"{a.name}.py" for a in node.names] if not node.module else []
-                for path in names or [target.with_suffix(".py"), target]:
-                    if path.resolve() in not_compiled or path.is_dir():
-                        continue
-                    if path.exists():
-                        assert path.resolve() in hashed, f"{source.name} imports {path}: add it to _SOURCES"
+                base = source.parents[node.level - 1]
+                dotted = [node.module] if node.module else [a.name for a in node.names]
+                for path in (module_file(base, d) for d in dotted):
+                    if path.exists() and path not in not_compiled:
+                        assert path in hashed, f"{source.name} imports {path}: add it to _SOURCES"

@@ -34,18 +34,24 @@ def _cache_dir() -> Path:
     return Path(root) / h.hexdigest()[:16]
 
 
-def vector_features() -> str | None:
-    """numba's CPU features for this host with 512-bit vectors allowed, or None (no AVX-512, or the
-    host's features unknown): the host's own features plus ``-prefer-256-bit``. Measured on 2 cores of
-    an AVX-512 Xeon (`python benchmarks/vector_width.py`, 3 rounds): the step 1.14x (6x128x32) and
-    1.18x (6x1024x64) as fast as with 256-bit vectors, the noise 1.35x."""
+def host_features() -> str | None:
+    """This host's CPU features as LLVM reports them (what numba compiles for by default), or None
+    when LLVM cannot tell (some virtual machines)."""
     try:
         import llvmlite.binding as llvm
 
-        features = llvm.get_host_cpu_features().flatten()
-    except Exception:  # an LLVM that cannot tell (some virtual machines): keep numba's default
+        return llvm.get_host_cpu_features().flatten()
+    except Exception:
         return None
-    if "+avx512f" not in features.split(","):
+
+
+def vector_features() -> str | None:
+    """numba's CPU features for this host with 512-bit vectors allowed, or None (no AVX-512, or the
+    host's features unknown: numba's default stays): the host's own features plus ``-prefer-256-bit``.
+    Measured on 2 cores of an AVX-512 Xeon (`python benchmarks/vector_width.py`, 3 rounds): the step
+    1.14x (6x128x32) and 1.18x (6x1024x64) as fast as with 256-bit vectors, the noise 1.35x."""
+    features = host_features()
+    if features is None or "+avx512f" not in features.split(","):
         return None
     return features + ",-prefer-256-bit"
 
