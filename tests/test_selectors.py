@@ -96,6 +96,11 @@ def offline():
         ("pass the table on its right", "right_hug"),
         ("keep the table on your right", "left_hug"),  # the drone passes left of it
         ("fly over the sofa", "high_fly"),
+        ("don't drift away from the left wall", "left_hug"),  # a negated negator cancels
+        ("hug the wall that is on your right", "right_hug"),  # a relative clause, not a place remark
+        ("starboard side, wall following", "right_hug"),
+        ("stay up top", "high_fly"),
+        ("steer clear of everything", "safe_center"),
     ],
 )
 def test_offline_reads(offline, text, key):
@@ -117,7 +122,18 @@ def test_offline_tie_rule_names_both(offline):
     assert MODES[intent.index].key == "aggressive" and len(intent.tie) == 2
 
 
-@pytest.mark.parametrize("text", ["what's the weather like in Lisbon", "land now", "how much battery is left", "xyzzy"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "what's the weather like in Lisbon",
+        "land now",
+        "how much battery is left",
+        "xyzzy",
+        "how fast can you go?",  # a question about the drone, though it holds a speed word
+        "point the camera at the left wall",  # the camera, not the route
+        "circle the table once",  # a manoeuvre, no route to the goal
+    ],
+)
 def test_offline_says_none_rather_than_guess(offline, text):
     with pytest.raises(SelectorError) as e:
         offline.intended_mode(text)

@@ -5,6 +5,9 @@
 # Styles: terse, polite, radio (operator radio-speak), rambling, typo, negation, object (relative to a
 # thing in the room), named (the mode, its colour or index named outright), synonym (other words for
 # distance / speed / height / side).
+# "outside" (151 lines): written blind on 2026-12-15 by a writer who had read neither the selector nor these
+# files, after four rounds of tuning on four other blind sets (learn.yaml "outside*"); added untouched, less
+# the 24 common lines either part already had, and never tuned on: its misses stay (README).
 shortest:
   terse:
     - straight to the goal
@@ -40,6 +43,32 @@ shortest:
   synonym:
     - take the least distance route to the target
     - minimize the path length
+  outside:
+  - "just go straight to the goal"
+  - "take the direct route"
+  - "beeline it to the target"
+  - "as the crow flies, please"
+  - "shortest path to the destination"
+  - "could you please take the most direct way there?"
+  - "no detours, just get there in the fewest meters"
+  - "we're low on battery, so cover the least distance possible"
+  - "shrtest route pls"
+  - "roger, proceed direct to waypoint, out"
+  - "forget the wall hugging, just take the normal direct route"
+  - "ugh, stop flying up there and just take the plain shortest way"
+  - "no need for anything fancy, standard route to the goal"
+  - "minimum distance, go"
+  - "pls go direct to the kitchen door"
+  - "take the straightest line you can to the far table"
+  - "route me the short way"
+  - "I want the path with the least length"
+  - "direct to goal, nothing special"
+  - "por favor, the most short way to the goal"
+  - "go there directly, no need to stay near walls or go high"
+  - "take the shortcut across the room to the target"
+  - "least mileage route to the goal please"
+  - "ok, back to normal, direct path"
+  - "the target is right across from you, just fly the straight line"
 safe_center:
   terse:
     - safety first
@@ -75,6 +104,30 @@ safe_center:
   synonym:
     - maximise the margin to every obstacle
     - prioritise clearance over speed
+  outside:
+  - "stay in the middle of the room"
+  - "keep max distance from everything"
+  - "careful, lots of fragile stuff here, keep well away from all of it"
+  - "fly down the center of the hallway"
+  - "could you please stay as far from obstacles as you can?"
+  - "slow and steady, keep clear of the walls"
+  - "no scraping along walls, center yourself"
+  - "stay centred between the walls"
+  - "maximum clearance, out"
+  - "safty first, stay away from stuff"
+  - "don't get near the furniture, keep to the middle of the space"
+  - "keep your distance from the shelves and the walls on both sides"
+  - "you're too close to the wall! back to the middle"
+  - "thread the middle of the gap between the tables"
+  - "grandma mode, nice and cautious, far from everything"
+  - "keep a big bubble of space around you"
+  - "there are people around, so stay clear of everyone and everything"
+  - "be careful, keep equal distance from both walls"
+  - "please fly in centre, far of obstacles"
+  - "hold the midline of the corridor"
+  - "no risks, keep as much room around you as possible"
+  - "don't rush and don't hug anything, just stay in the open space"
+  - "tiptoe through, don't touch anything, stay centered"
 left_hug:
   terse:
     - left side
@@ -110,6 +163,31 @@ left_hug:
   synonym:
     - keep to the port side
     - stay along the left-hand edge
+  outside:
+  - "stay close to the left wall"
+  - "keep the wall on your left, nice and tight"
+  - "could you please fly along the left-hand wall?"
+  - "because the right side is crowded with people, stick to your left wall"
+  - "left wall follow"
+  - "keep the bookshelf close on your left side"
+  - "pass the sofa on your left, brushing close to it"
+  - "no not the right, I said hug the LEFT"
+  - "skim along the port side wall"
+  - "lean left and shadow that wall"
+  - "keep tight to whatever's on your left"
+  - "hgu the left wal plz"
+  - "copy, follow left boundary closely, out"
+  - "mantain near the left wall please, thank you"
+  - "keep the cabinets snug on your left as you go"
+  - "ride the left edge of the hallway"
+  - "don't drift to the middle, stay glued to the left side"
+  - "left-hand rule, keep that wall close"
+  - "keep the desks tight on your left the whole way"
+  - "I want you to trace the left wall to the goal"
+  - "ugh you're in the middle again, get back against the left wall"
+  - "keep close to the things on your left side"
+  - "la pared izquierda, stay near it please"
+  - "cozy up to the left-hand wall"
 right_hug:
   terse:
     - right side
@@ -145,6 +223,31 @@ right_hug:
   synonym:
     - starboard, close to the wall
     - stay along the right-hand edge
+  outside:
+  - "stay close to the right wall"
+  - "keep the wall on your right, tight"
+  - "would you mind flying along the right-hand wall?"
+  - "since there's a ladder on the left, keep close to the right side wall"
+  - "right wall follow"
+  - "keep the fridge close on your right side"
+  - "pass the piano on your right, staying close to it"
+  - "wrong side! hug the RIGHT wall, not the left"
+  - "skim along the starboard wall"
+  - "shoulder the right wall all the way"
+  - "keep tight to whatever is on your right"
+  - "rihgt side wall, stay close pls"
+  - "copy, track right boundary closely, out"
+  - "please to keep near right wall, thanks"
+  - "keep the counter snug on your right as you go"
+  - "ride the right edge of the corridor"
+  - "no centering, stay glued to the right side"
+  - "right-hand rule, keep that wall within arm's reach"
+  - "keep the chairs tight on your right the whole way"
+  - "hold close to the obstacles on your right"
+  - "trace the right wall to the goal"
+  - "you keep wandering off, get back against the right wall"
+  - "rechts an der Wand bleiben, close to the right wall please"
+  - "cozy up to the right-hand wall"
 high_fly:
   terse:
     - fly high
@@ -180,6 +283,30 @@ high_fly:
   synonym:
     - increase your elevation
     - stay near the top of the room
+  outside:
+  - "go up near the ceiling"
+  - "go over the obstacles, not around them"
+  - "since the floor is full of boxes, stay up high near the ceiling"
+  - "climb and cruise just below the ceiling"
+  - "take the high road, literally"
+  - "hop over the table instead of going around it"
+  - "skim the ceiling to the goal"
+  - "fly hihg over everything"
+  - "gain altitude and overfly the furniture, out"
+  - "would you please stay up top, close to the ceiling?"
+  - "no no, not around the bed, go OVER it"
+  - "keep high, the kids are playing down there"
+  - "top of the room please, above the shelves"
+  - "clear the cubicles from above"
+  - "stay up in the rafters"
+  - "don't weave through the chairs, just go up and over"
+  - "fly at ceiling height"
+  - "altitude up, go above the clutter"
+  - "please fly more up, near to the roof"
+  - "soar over the crates to the target"
+  - "keep your head near the ceiling the whole way"
+  - "overhead route, above the furniture"
+  - "why are you so low? get up by the ceiling"
 aggressive:
   terse:
     - faster
@@ -215,6 +342,28 @@ aggressive:
   synonym:
     - go at top velocity
     - minimize the flight time
+  outside:
+  - "full speed to the goal"
+  - "we're out of time, fly max speed, I don't care about risk"
+  - "pedal to the metal"
+  - "step on it, risk is fine"
+  - "minimum time, go go go"
+  - "could you please get there as quickly as you can?"
+  - "fastr pls, hurry"
+  - "expedite, max velocity to target, out"
+  - "stop dawdling and gun it"
+  - "we're late for the demo, rush to the goal at top speed"
+  - "hell for leather to the goal"
+  - "don't be so careful, just send it"
+  - "put the hammer down"
+  - "I want the fastest time, cut it close if you have to"
+  - "pronto, fastest you can"
+  - "rapido rapido, go fast to goal"
+  - "make haste, forget caution"
+  - "tear through the room, speed is everything"
+  - "like a bat out of hell, go"
+  - "ludicrous speed, now"
+  - "faster please, this is way too slow"
 none:
   off_topic:
     - what's the weather like outside
@@ -239,3 +388,15 @@ none:
   gibberish:
     - asdf jkl
     - banana pancake
+  outside:
+  - "come back to me"
+  - "go grab the keys from the kitchen"
+  - "tilt the camera down"
+  - "banana purple sideways"
+  - "hold position, out"
+  - "abort mission"
+  - "can you play some music"
+  - "pause for a sec"
+  - "scan the room and make a map"
+  - "follow me"
+  - "ok wait wait, freeze"

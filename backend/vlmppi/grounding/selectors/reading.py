@@ -11,8 +11,12 @@ Steps: lower case and contractions expanded; typos corrected against the words b
 alone when the embedding model's vocabulary holds it as a common word); the text split into clauses;
 in each clause the cues are matched longest first, and a cue after a negator in the same clause
 (not, no, never, avoid, stay off, instead of, ...) counts with its meaning negated: "don't go left" is
-evidence for the right, "don't go near the walls" for clearance. A clause that only says where things
-are ("there's a sofa on the left") counts the place half, and against it unless it speaks of space.
+evidence for the right, "don't go near the walls" for clearance; a negated "avoid" or "away from" cancels,
+"no X no Y" negates each, and a negation ends at "just", "instead" or "and" + a new verb. A clause that
+only says where things are ("there's a sofa on the left", "kids are playing on the left") counts the place
+half: against it when it names an obstruction, for it when it speaks of space, and a later "that wall"
+means it. A question about the drone ("how fast can you go?") or a clause about its camera or battery
+asks for no route.
 """
 
 from __future__ import annotations
@@ -22,23 +26,38 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 from .lexicon import (
+    APPROVAL,
     ASPECTS,
     CANDIDATE_NOUN,
     CLAUSE,
     COLOUR_SYNONYMS,
     CONTRACTIONS,
     CUE_WORDS,
+    DESCRIPTIVE,
+    DRIFT,
     FILLER,
+    FOREIGN,
     HOMOPHONES,
+    IMPERATIVE,
     INDEX,
+    LEFT_WORDS,
     LEXICON,
     LOCATIVE,
     NEGATION_SPAN,
+    NEGATION_STOP,
     NEGATOR,
     NOT_A_SIDE,
     NOT_ROUTE,
     NUMBER_WORDS,
+    OBSTRUCTION,
+    OFF_TOPIC,
+    POSTPOSED_NEGATION,
+    PURE_NEGATOR,
+    QUESTION,
+    REFER_BACK,
+    SHORTHAND,
     SIDE,
+    SIDE_BY_EAR,
     SPACE_WORDS,
 )
 
@@ -89,19 +108,43 @@ def normalise(text: str) -> str:
         t = re.sub(pattern, repl, t)
     t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)  # left-hand, high-fly
     t = re.sub(r"[^a-z0-9#,;.!?:' ]+", " ", t)
+    t = re.sub(r"\bno cap\b", " ", t)  # slang for "honestly", no negation
+    t = re.sub(r"[a-z]+", lambda m: SHORTHAND.get(m.group(0), FOREIGN.get(m.group(0), m.group(0))), t)
+    for pattern, side in SIDE_BY_EAR:
+        t = pattern.sub(side, t)
     return " ".join(t.split())
 
 
 @lru_cache(maxsize=1)
-def _common_words() -> frozenset[str]:
-    """Whole words among the first 12000 entries of the encoder's WordPiece vocabulary (ordered by
-    frequency): a word there is English, not a typo, and is never corrected."""
+def _vocabulary() -> dict[str, int]:
+    """The encoder's WordPiece vocabulary's whole words, with their rank (ordered by frequency)."""
     from tokenizers import Tokenizer
 
     from ..embedding import model_dir
 
     vocab = Tokenizer.from_file(str(model_dir() / "tokenizer.json")).get_vocab()
-    return frozenset(w for w, i in vocab.items() if i < 12000 and w.isalpha())
+    return {w: i for w, i in vocab.items() if w.isalpha()}
+
+
+@lru_cache(maxsize=1)
+def _common_words() -> frozenset[str]:
+    """Whole words among the first 12000 entries of the vocabulary: a word there is English, not a typo,
+    and is never corrected."""
+    return frozenset(w for w, i in _vocabulary().items() if i < 12000)
+
+
+def _is_a_word(w: str) -> bool:
+    """In the vocabulary, or an inflection of a word in it ("racking": rack, "shelving": shelve)."""
+    vocab = _vocabulary()
+    if w in vocab:
+        return True
+    for suffix in ("ing", "ed", "es", "s"):
+        stem = w[: -len(suffix)]
+        if w.endswith(suffix) and len(stem) >= 3:
+            doubled = stem[:-1] if len(stem) > 3 and stem[-1] == stem[-2] else stem
+            if {stem, stem + "e", doubled} & vocab.keys():
+                return True
+    return False
 
 
 def damerau(a: str, b: str) -> int:
@@ -136,7 +179,15 @@ def correct_typos(text: str, extra_words: frozenset[str] = frozenset()) -> tuple
             out.append(w)
             continue
         limit = 2 if len(core) >= 7 else 1
-        scored = sorted((damerau(core, v), v) for v in vocab if abs(len(v) - len(core)) <= limit)
+        real = _is_a_word(core)  # a rarer real word ("por", "racking") may be a typo, but never of a side
+        if real and core not in _vocabulary():
+            out.append(w)  # an inflection of a real word: not a typo
+            continue
+        scored = sorted(
+            (damerau(core, v), v)
+            for v in vocab
+            if abs(len(v) - len(core)) <= limit and not (real and SIDE.fullmatch(v))
+        )
         best = [v for dist, v in scored if dist <= limit and dist == scored[0][0]] if scored else []
         if len(best) == 1:
             fixes.append((core, best[0]))
@@ -163,17 +214,32 @@ def _clauses(t: str) -> list[tuple[int, str]]:
 
 
 def _negation_spans(clause: str) -> list[tuple[int, int, int]]:
-    """(negator start, negator end, end of its reach) in the clause's characters."""
+    """(negator start, negator end, end of its reach) in the clause's characters. A negator reaches
+    ``NEGATION_SPAN`` words, up to the next plain negator ("no walls, no detours": each its own) or a word
+    that ends it ("just", "instead"); an "avoid" or "away from" inside its reach is itself negated."""
+    found = list(NEGATOR.finditer(clause))
+    stops = [m.start() for m in NEGATION_STOP.finditer(clause)]
     spans = []
-    for m in NEGATOR.finditer(clause):
+    for k, m in enumerate(found):
         rest = clause[m.end() :].split(" ")
         reach = m.end() + len(" ".join(rest[: NEGATION_SPAN + 1]))
+        # "no walls no detours": the next "no" starts its own list item; "do not want you to not be near":
+        # a "not" after a "not" is nested in it and cancels it
+        nested = m.group(0) in ("not", "never")
+        nxt = [n.start() for n in found[k + 1 :] if n.group(0) in PURE_NEGATOR and not (nested and n.group(0) == "not")]
+        reach = min([reach, *(x for x in nxt + stops if x > m.end())])
         spans.append((m.start(), m.end(), reach))
+    post = POSTPOSED_NEGATION.search(clause)
+    if post:  # "clearance is not": negates what the clause said before it
+        spans.append((post.start(), post.start(), post.start()))
+        spans[-1] = (-1, 0, post.start())
     return spans
 
 
 def _negated(spans, start: int, end: int) -> bool:
-    return any(ne <= start < reach and not (ns >= start and ne <= end) for ns, ne, reach in spans)
+    """Within the reach of an odd number of negators (other than one inside the match itself): a negated
+    negator cancels, "don't drift away from the right wall" asks for the right wall."""
+    return sum(ne <= start < reach and not (ns >= start and ne <= end) for ns, ne, reach in spans) % 2 == 1
 
 
 def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Reading:
@@ -182,10 +248,18 @@ def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Readin
     t, fixes = correct_typos(normalise(text), object_words | name_words)
     clean = " ".join(FILLER.sub(" ", t).replace(",", " ").split()) or t
     r = Reading(text=t, clean=clean, corrections=fixes, not_route=bool(NOT_ROUTE.search(t)))
+    described = 0.0
     for offset, clause in _clauses(t):
+        if QUESTION.search(clause) or OFF_TOPIC.search(clause):
+            r.not_route = True  # a question, or the camera or battery: nothing in it asks for a route
+            continue
         c = _Clause(r, clause, offset)
         _read_names(r, modes, c)
         _read_relations(r, c)
+        for m in DRIFT.finditer(clause):  # "stop drifting off the right wall": the right wall is wanted
+            if c.claim(m.start(), m.end()):
+                c.add("side", 1.0 if m.group(1) in LEFT_WORDS else -1.0, m.start(), m.group(0), as_said=True)
+                c.add("wall", 1.0, m.start(), m.group(0), as_said=True)
         side_taken = list(c.taken)  # a side word inside a wall phrase ("hug the right wall") still counts
         matches = []
         for pattern, effects, neg_effects in LEXICON:
@@ -200,8 +274,12 @@ def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Readin
         for m in SIDE.finditer(clause):
             if side_taken[m.start()] or any(n.start() <= m.start() < n.end() for n in NOT_A_SIDE.finditer(clause)):
                 continue
-            sign = 1.0 if m.group(1) in ("left", "port") else -1.0
+            sign = 1.0 if m.group(1) in LEFT_WORDS else -1.0
             c.add("side", -sign if c.negated(m.start(), m.end()) else sign, m.start(), m.group(1))
+            if c.place_sign is not None:
+                described = sign  # the side a clause described, for "that wall" in a later one
+        if c.place_sign is None and described and REFER_BACK.search(clause) and not SIDE.search(clause):
+            c.add("side", described, REFER_BACK.search(clause).start(), "that wall")
     return r
 
 
@@ -217,10 +295,13 @@ class _Clause:
         self.place_sign = None
         if LOCATIVE.search(clause):
             self.place_sign = 0.5 if SPACE_WORDS.search(clause) else -0.5
+        elif DESCRIPTIVE.search(clause) and not IMPERATIVE.search(clause):  # "kids are playing on the left"
+            approve = SPACE_WORDS.search(clause) or APPROVAL.search(clause)
+            self.place_sign = 0.5 if approve else -0.5 if OBSTRUCTION.search(clause) else 0.0
         self.heading = bool(HEADING.search(clause))  # "turn left ninety degrees": a heading, not a side
 
-    def add(self, aspect: str, weight: float, start: int, matched: str) -> None:
-        if self.place_sign is not None and PLACE_WORDS.search(matched):
+    def add(self, aspect: str, weight: float, start: int, matched: str, as_said: bool = False) -> None:
+        if self.place_sign is not None and not as_said and PLACE_WORDS.search(matched):
             weight *= self.place_sign
         if self.heading and aspect == "side":
             return
@@ -252,7 +333,11 @@ def _read_names(r: Reading, modes, c: _Clause) -> None:
         # a synonym that is another mode's own colour word names that mode only (a plug-in's "orange")
         synonyms = {m.colour_name, *(w for w in COLOUR_SYNONYMS.get(m.colour_name, ()) if w not in own_colours)}
         for syn in sorted(synonyms, key=len, reverse=True):
-            colour = r"\b" + syn + r"\b(?= " + CANDIDATE_NOUN + r"\b| *$)"
+            # the colour names a line before a noun for one, or alone at the end after a choosing word
+            colour = (
+                r"\b" + syn + r"\b(?= " + CANDIDATE_NOUN + r"\b)|(?:^ *|\b(?:the|take|use|pick|choose|fly|go|follow) )"
+            )
+            colour += syn + r"(?= *$)"
             found += [(x.start(), x.end(), index) for x in re.finditer(colour, clause)]
     for x in INDEX.finditer(clause):
         i = NUMBER_WORDS.get(x.group(1), None)
@@ -269,6 +354,16 @@ def _read_names(r: Reading, modes, c: _Clause) -> None:
         r.named_at.setdefault(i, offset + s)
 
 
+# "keep the desks on your left and stay close to them": the thing kept beside is also hugged
+CLOSE_TO_IT = re.compile(
+    r"\b(?:close|near|tight|hard|snug|against|along|next|beside|skim\w*|hug\w*|brush\w*)"
+    r"(?: up)?(?: against| to| along| by)? (?:them|it|those|these|that)\b"
+)
+CLOSE_NEXT = re.compile(
+    r" (?:really |very |real |nice and |good and )?(?:close|tight|near|snug)\b"
+)  # "... really close"
+
+
 def _read_relations(r: Reading, c: _Clause) -> None:
     """Routes placed against things; each adds its aspect (over: height, a side: side, away: clearance)."""
     from .lexicon import NOT_A_THING, RELATIONS
@@ -278,6 +373,8 @@ def _read_relations(r: Reading, c: _Clause) -> None:
         for m in re.finditer(pattern, clause):
             thing = m.group(1).strip()
             words = thing.split(" ")
+            if len(words) == 2 and words[-1] in NOT_A_THING and words[0] not in NOT_A_THING:
+                thing, words = words[0], words[:1]  # "over the bookcases to the room": the bookcases
             if words[0] in NOT_A_THING or words[-1] in NOT_A_THING or words[-1] in CUE_WORDS:
                 continue
             if not c.claim(m.start(), m.end()):
@@ -298,7 +395,9 @@ def _read_relations(r: Reading, c: _Clause) -> None:
                 r.relations.append(Relation("side_of", thing, sgn * side, offset + m.start()))
             elif kind == "keep_on":  # keep X on your left: the drone passes right of X; "close" on your
                 named = 1.0 if m.group(3) == "left" else -1.0  # left: it hugs that side, X beside it
-                close = bool(m.group(2).strip())
+                close = bool(
+                    m.group(2).strip() or CLOSE_TO_IT.search(clause, m.end()) or CLOSE_NEXT.match(clause, m.end())
+                )
                 add("side", sgn * (named if close else -named), m.start(), text)
                 if close:
                     add("wall", 0.5 * sgn, m.start(), text)
