@@ -128,3 +128,39 @@ def test_no_autopilot_on_the_port_is_a_clear_error(settings):
             v.connect(timeout_s=1.5)
     finally:
         v.close()
+
+
+def test_ardupilot_gcs_failsafe_watches_the_gcs_heartbeat_not_the_companions(settings, apartment):
+    """The ArduCopter personality in process (MuJoCo physics, no sockets): in GUIDED at 1 m, heartbeats from the
+    companion (system 1) do not arm the GCS failsafe; once the GCS (SYSID_MYGCS) was heard and falls silent for
+    FS_GCS_TIMEOUT, it lands where it is and disarms on the floor."""
+    from vlmppi.sim.autopilot import SimAutopilot
+    from vlmppi.sim.vehicle import MujocoVehicle
+
+    v = MujocoVehicle(apartment, settings, start=np.array([0.0, 0.0, 0.03]), yaw=0.0)
+    ap = SimAutopilot(v, params={"FS_GCS_TIMEOUT": 2.0}, personality="ardupilot")
+    n = 10  # physics steps per mode-logic tick
+
+    def run(seconds, each=None):
+        for _ in range(int(seconds / (n * v.dt))):
+            if each:
+                each()
+            ap.step(n)
+
+    assert ap.wire_mode == "STABILIZE"
+    assert ap.takeoff(1.0)[0] == 4  # not armed: refused
+    assert ap.arm() == (0, "") and ap.set_mode("GUIDED") == (0, "")
+    assert ap.takeoff(1.0) == (0, "") and ap.wire_mode == "GUIDED"
+    run(4.0, lambda: ap.heartbeat_from(1))
+    assert abs(v.state().p[2] - 1.0) < 0.15 and ap.wire_mode == "GUIDED"
+    run(3.0, lambda: ap.heartbeat_from(1))  # the companion's heartbeat alone: no GCS, no GCS failsafe
+    assert ap.wire_mode == "GUIDED" and ap.failsafe is None
+    run(1.0, lambda: ap.heartbeat_from(255))  # a GCS speaks, then falls silent
+    run(1.5)
+    assert ap.wire_mode == "GUIDED"
+    run(1.0)
+    assert ap.wire_mode == "LAND" and ap.failsafe == "GCS heartbeat lost"
+    assert ("GCS Failsafe: Landing" in [t for _, t in ap.texts]) and ap.set_mode("GUIDED") == (0, "")
+    assert ap.land() == (0, "")
+    run(8.0)
+    assert not ap.armed and v.state().p[2] < 0.06 and ap.crashes == []

@@ -89,14 +89,14 @@ class Fly:
     def stderr(self) -> str:
         return "\n".join(line for _, line in self.lines)
 
-    def wait_flying(self, sv: SimVehicle, x_min: float = 0.8, timeout: float = 300) -> dict:
+    def wait_flying(self, sv: SimVehicle, x_min: float = 0.8, timeout: float = 300, mode: str = "OFFBOARD") -> dict:
         """Until the drone flies the mission in offboard (the process starts slowly on a busy machine)."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if self.proc.poll() is not None:
                 raise AssertionError(f"vlmppi fly exited ({self.proc.returncode}) before flying:\n{self.stderr()}")
             s = sv.status()
-            if _flying(s, x_min):
+            if _flying(s, x_min, mode):
                 return s
             time.sleep(0.2)
         raise AssertionError(f"not flying after {timeout:.0f} s; sim-vehicle: {sv.status()}\n{self.stderr()}")
@@ -107,8 +107,8 @@ class Fly:
         self.proc.wait(timeout=10)
 
 
-def _flying(s: dict, x_min: float = 0.8) -> bool:
-    return s["mode"] == "OFFBOARD" and s["position"][2] > 0.7 and s["position"][0] > x_min
+def _flying(s: dict, x_min: float = 0.8, mode: str = "OFFBOARD") -> bool:
+    return s["mode"] == mode and s["position"][2] > 0.7 and s["position"][0] > x_min
 
 
 def test_the_whole_flight_takeoff_streamed_camera_scan_map_and_language(cloud):
@@ -154,6 +154,49 @@ def test_vlmppi_killed_mid_flight_the_autopilot_holds_then_lands(cloud):
         down = sv.wait_for(lambda s: not s["armed"], 60, "touchdown and disarm")
         assert abs(down["position"][0] - held["position"][0]) < 1.0  # it stopped and came down, it flew no further
         assert down["crashes"] == [] and down["position"][2] < 0.05
+
+
+def test_an_ardupilot_vehicle_guided_takeoff_the_mission_and_land_without_odometry(cloud):
+    """The same flight against the sim-vehicle speaking as ArduCopter: GUIDED instead of OFFBOARD, NAV_TAKEOFF
+    in GUIDED, ArduCopter's mode numbers, and no ODOMETRY stream at all (vlmppi flies on LOCAL_POSITION_NED +
+    ATTITUDE); the record names the firmware; LAND at the goal disarms on the floor."""
+    with SimVehicle("--autopilot", "ardupilot") as sv:
+        assert sv.status()["mode"] == "STABILIZE"  # ArduCopter boots in STABILIZE
+        fly = Fly(sv, cloud, "--goal", "6,0,1", "--takeoff", "--mode", "right_hug", env=RELAXED, camera=False)
+        rc, res = fly.wait()
+        assert rc == 0, fly.stderr()
+        assert res["reached_goal"] and not res["collided"] and res["outcome"] == "goal", res
+        assert res["mean_lateral_offset_m"] < -0.2  # it kept right
+        assert res["firmware"] == "ArduPilot v4.5.7"
+        assert "connected: ArduPilot v4.5.7, STABILIZE, disarmed" in fly.stderr()
+        s = sv.wait_for(lambda s: not s["armed"], 60, "ArduCopter's landing")
+        assert s["crashes"] == [] and s["position"][2] < 0.05
+    rec = read_record(res["record"])
+    assert rec.complete and rec.outcome["outcome"] == "goal"
+    assert rec.metadata["vlmppi.flight"]["vehicle"] == "mavlink"
+    modes = {m["vehicle"]["autopilot_mode"] for _, m in rec.messages["/telemetry"]}
+    assert "GUIDED" in modes and "OFFBOARD" not in modes
+
+
+def test_vlmppi_killed_mid_flight_ardupilot_stops_and_hovers_in_guided(cloud):
+    """SIGKILL of the companion under ArduCopter: setpoints stop and GUIDED stops and holds after GUID_TIMEOUT,
+    still in GUIDED, as ArduCopter does (it has no companion-loss failsafe; its GCS failsafe watches the GCS's
+    heartbeat, not the companion's: tests/test_mavlink.py)."""
+    with SimVehicle("--autopilot", "ardupilot", params={"GUID_TIMEOUT": 0.5}) as sv:
+        fly = Fly(sv, cloud, "--goal", "8,0,1", "--takeoff", "--mode", "shortest", env=RELAXED, camera=False)
+        try:
+            fly.wait_flying(sv, mode="GUIDED")
+        finally:
+            fly.kill()
+        killed = sv.status()
+        time.sleep(2.5)
+        held = sv.status()
+        assert held["mode"] == "GUIDED" and not held["failsafe"] and held["armed"]
+        assert np.linalg.norm(np.array(held["velocity"])) < 0.3 and held["position"][2] > 0.6
+        assert abs(held["position"][0] - killed["position"][0]) < 1.5  # it stopped, it flew no further
+        time.sleep(1.0)
+        still = sv.status()
+        assert np.linalg.norm(np.array(still["position"]) - held["position"]) < 0.15 and still["crashes"] == []
 
 
 def test_the_sim_vehicle_killed_link_lost_within_a_second_flight_ends_cleanly(cloud):

@@ -391,17 +391,18 @@ def cmd_sim_vehicle(args) -> int:
     import signal
 
     from .config import Settings
-    from .sim.autopilot import PARAMS
+    from .sim.autopilot import PERSONALITIES
     from .sim.mavlink_server import SimVehicleServer
     from .world.scene import load_scene
 
     settings = Settings()
     scene = load_scene(args.scene, settings.world.scenes_dir, start=args.start, goal=args.goal)
     params = {}
+    known = PERSONALITIES[args.autopilot]
     for item in args.param:
         name, _, value = item.partition("=")
-        if name not in PARAMS:
-            raise UsageError(f"unknown parameter {name!r}; known: {', '.join(PARAMS)}")
+        if name not in known:
+            raise UsageError(f"unknown {args.autopilot} parameter {name!r}; known: {', '.join(known)}")
         try:
             params[name] = float(value)
         except ValueError:
@@ -415,13 +416,14 @@ def cmd_sim_vehicle(args) -> int:
             fps=args.fps,
             params=params,
             refuse_offboard=args.refuse_offboard,
+            autopilot=args.autopilot,
         )
     except OSError as e:
         raise UsageError(f"cannot open {args.mavlink} or the camera port {args.camera_port}: {e}") from None
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     signal.signal(signal.SIGINT, lambda *_: server.stop())
     cam = f"http://127.0.0.1:{args.camera_port}/fpv.mjpg" if args.camera_port else "off"
-    print(f"vlmppi sim-vehicle: {scene.name}, MAVLink {args.mavlink}, camera {cam}", flush=True)
+    print(f"vlmppi sim-vehicle: {scene.name}, {args.autopilot}, MAVLink {args.mavlink}, camera {cam}", flush=True)
     server.run()
     return 0
 
@@ -770,7 +772,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--address", help="with --executor ray: join the cluster at this address (default: a local Ray)")
 
     sv2 = sub.add_parser(
-        "sim-vehicle", help="the MuJoCo quadrotor as a PX4-like MAVLink vehicle with an MJPEG FPV camera (real time)"
+        "sim-vehicle",
+        help="the MuJoCo quadrotor as a PX4- or ArduCopter-like MAVLink vehicle with an MJPEG FPV camera (real time)",
     )
     _scene_args(sv2)
     sv2.add_argument(
@@ -781,11 +784,19 @@ def build_parser() -> argparse.ArgumentParser:
     sv2.add_argument("--camera-port", type=int, default=8090, help="HTTP port of /fpv.mjpg and /status; 0: off")
     sv2.add_argument("--fps", type=float, default=15.0, help="camera frames per second while someone watches")
     sv2.add_argument(
-        "--param", action="append", default=[], metavar="NAME=VALUE", help="a PX4 parameter, e.g. COM_OF_LOSS_T=0.5"
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="an autopilot parameter, e.g. COM_OF_LOSS_T=0.5 (px4) or FS_GCS_TIMEOUT=3 (ardupilot)",
     )
     sv2.add_argument(
-        "--refuse-offboard", action="store_true", help="fault: answer every switch to OFFBOARD with DENIED"
+        "--autopilot",
+        choices=["px4", "ardupilot"],
+        default="px4",
+        help="speak as PX4 (OFFBOARD, offboard-loss failsafe) or as ArduCopter (GUIDED, GCS failsafe)",
     )
+    sv2.add_argument("--refuse-offboard", action="store_true", help="fault: refuse every switch to OFFBOARD (GUIDED)")
     sv2.set_defaults(fn=cmd_sim_vehicle)
 
     e.add_argument(

@@ -1,4 +1,4 @@
-"""A PX4-like autopilot around the MuJoCo quadrotor: what `vlmppi sim-vehicle` exposes over MAVLink.
+"""A PX4-like (or ArduCopter-like) autopilot around the MuJoCo quadrotor: what `vlmppi sim-vehicle` exposes.
 
 It behaves as PX4 does where a companion computer (or MAVSDK, or QGroundControl) relies on it: it starts on
 the floor, disarmed, in Hold; arming is a command; OFFBOARD is refused unless setpoints are already streaming;
@@ -7,6 +7,14 @@ COM_OBL_RC_ACT action (Land) — as PX4's failsafe state machine does; LAND desc
 disarms after COM_DISARM_LAND; TAKEOFF climbs to MIS_TAKEOFF_ALT. The battery drains with the thrust.
 Contact with anything but the floor is a crash, reported as PX4 and ArduPilot report one (a critical
 STATUSTEXT). Velocities and positions come in as PX4 takes them (NED frames, vehicle/frames.py converts).
+
+With ``personality="ardupilot"`` it behaves as ArduCopter does instead, where a companion relies on it: it
+boots in STABILIZE; GUIDED needs no setpoint stream and, when setpoints stop for GUID_TIMEOUT, stops and holds
+there (no mode change); NAV_TAKEOFF is accepted in GUIDED only, to a height above home, and the vehicle stays
+in GUIDED; the companion-loss failsafe is ArduPilot's GCS failsafe (no heartbeat from any other system for
+FS_GCS_TIMEOUT while flying, once one was seen: LAND when FS_GCS_ENABLE is set; a companion's heartbeat is not
+a GCS's, so a lost companion leaves the drone hovering in GUIDED); LAND disarms a second after touchdown; arming in
+LAND is refused ("Arm: Mode not armable"). Its parameters carry ArduPilot's names and units.
 """
 
 from __future__ import annotations
@@ -33,6 +41,21 @@ PARAMS = {  # name: (default, meaning) — PX4's names and defaults where PX4 ha
     "MPC_XY_VEL_MAX": (3.0, "horizontal speed limit, m/s"),
     "BAT1_CAPACITY": (5000.0, "battery capacity, mAh"),
 }
+ARDUPILOT_PARAMS = {  # ArduCopter's names, units and defaults
+    "GUID_TIMEOUT": (3.0, "GUIDED: stop and hold when no setpoint came for this long, s"),
+    "FS_GCS_ENABLE": (5.0, "GCS failsafe: 0 = off, else land when the GCS heartbeat is lost (5 = Land)"),
+    "FS_GCS_TIMEOUT": (5.0, "GCS failsafe timeout, s"),
+    "SYSID_MYGCS": (255.0, "the GCS's system id: only its heartbeats count for the GCS failsafe"),
+    "DISARM_DELAY": (10.0, "disarm when armed on the ground this long without take-off, s"),
+    "PILOT_TKOFF_ALT": (100.0, "take-off altitude when none is given, cm"),
+    "LAND_SPEED": (50.0, "final landing descent speed, cm/s"),
+    "PILOT_SPEED_UP": (100.0, "take-off climb speed, cm/s"),
+    "WPNAV_SPEED": (300.0, "horizontal speed limit, cm/s"),
+    "BATT_CAPACITY": (5000.0, "battery capacity, mAh"),
+}
+PERSONALITIES = {"px4": PARAMS, "ardupilot": ARDUPILOT_PARAMS}
+# ArduCopter's modes the sim holds position in (no pilot sticks here: all of them hold)
+ARDU_HOLDING = ("STABILIZE", "ALT_HOLD", "LOITER", "POSHOLD", "BRAKE")
 
 
 @dataclass
@@ -73,13 +96,27 @@ class AutopilotEvents:
 class SimAutopilot:
     """Steps the MuJoCo quadrotor under a PX4-like mode logic; the MAVLink side lives in sim/mavlink_server.py."""
 
-    def __init__(self, vehicle: MujocoVehicle, params: dict | None = None, refuse_offboard: bool = False):
+    def __init__(
+        self,
+        vehicle: MujocoVehicle,
+        params: dict | None = None,
+        refuse_offboard: bool = False,
+        personality: str = "px4",
+    ):
+        if personality not in PERSONALITIES:
+            raise ValueError(f"unknown autopilot {personality!r}; choose {' or '.join(PERSONALITIES)}")
         self.v = vehicle
-        self.params = {k: float(d) for k, (d, _) in PARAMS.items()}
+        self.personality = personality
+        self.ardupilot = personality == "ardupilot"
+        self.param_defs = PERSONALITIES[personality]
+        self.params = {k: float(d) for k, (d, _) in self.param_defs.items()}
         self.params.update({k: float(x) for k, x in (params or {}).items()})
         self.refuse_offboard = refuse_offboard
         self.armed = False
         self.mode = "AUTO.LOITER"  # PX4 boots into Hold when no RC selects another mode
+        self._ardu_hold = "STABILIZE"  # which of ArduCopter's holding modes it reports (it boots in STABILIZE)
+        self._guided_stopped = False  # GUIDED's setpoints timed out: holding where it stopped
+        self._gcs_seen: float | None = None  # sim time of the last heartbeat from another system
         self.landed = True
         self.setpoint: Setpoint | None = None
         self.failsafe: str | None = None  # why, while the failsafe holds or acts
@@ -93,7 +130,7 @@ class SimAutopilot:
         self.crashes: list[dict] = []
         self._crashed_with: set[str] = set()
         self.texts: list[tuple[int, str]] = []
-        self.battery = Battery(capacity_mah=self.params["BAT1_CAPACITY"])
+        self.battery = Battery(capacity_mah=self.p["BAT1_CAPACITY"])
         self.floor_z = self._floor_height()
         model = self.v.model
         self._floor_geoms = {
@@ -120,6 +157,37 @@ class SimAutopilot:
     def t(self) -> float:
         return self.v.time
 
+    @property
+    def p(self) -> dict[str, float]:
+        """The parameters the mode logic reads, by their PX4 names (ArduPilot's converted)."""
+        if not self.ardupilot:
+            return self.params
+        a = self.params
+        return {
+            "COM_OF_LOSS_T": a["GUID_TIMEOUT"],
+            "COM_FAIL_ACT_T": 0.0,  # (unused: ArduCopter's own logic is _ardupilot_logic)
+            "COM_OBL_RC_ACT": 5.0,
+            "COM_DISARM_LAND": 1.0,
+            "COM_DISARM_PRFLT": a["DISARM_DELAY"],
+            "MIS_TAKEOFF_ALT": a["PILOT_TKOFF_ALT"] / 100.0,
+            "MPC_LAND_SPEED": max(a["LAND_SPEED"], 30.0) / 100.0 * 1.4,  # LAND_SPEED is the final stage's
+            "MPC_TKO_SPEED": a["PILOT_SPEED_UP"] / 100.0,
+            "MPC_XY_VEL_MAX": a["WPNAV_SPEED"] / 100.0,
+            "BAT1_CAPACITY": a["BATT_CAPACITY"],
+        }
+
+    @property
+    def wire_mode(self) -> str:
+        """The mode as the autopilot names it: PX4's names, or ArduCopter's."""
+        if not self.ardupilot:
+            return self.mode
+        return {"OFFBOARD": "GUIDED", "AUTO.TAKEOFF": "GUIDED", "AUTO.LAND": "LAND"}.get(self.mode, self._ardu_hold)
+
+    def heartbeat_from(self, system_id: int) -> None:
+        """A heartbeat from another system: the GCS's (SYSID_MYGCS) is what ArduPilot's GCS failsafe watches."""
+        if self.ardupilot and system_id == int(self.params["SYSID_MYGCS"]):
+            self._gcs_seen = self.t
+
     def say(self, severity: int, text: str) -> None:
         self.texts.append((severity, text))
 
@@ -129,7 +197,7 @@ class SimAutopilot:
         if self.armed:
             return 0, ""
         if self.mode == "AUTO.LAND":
-            return 1, "Arming denied: land mode"
+            return (4, "Arm: Mode not armable") if self.ardupilot else (1, "Arming denied: land mode")
         if self.mode == "OFFBOARD" and not self._offboard_signal():
             return 1, "Arming denied: no offboard signal"
         self.armed = True
@@ -155,6 +223,8 @@ class SimAutopilot:
         self.say(6, why)
 
     def set_mode(self, name: str) -> tuple[int, str]:
+        if self.ardupilot:
+            return self._set_ardupilot_mode(name)
         if name == self.mode:
             return 0, ""
         if name == "OFFBOARD":
@@ -176,6 +246,29 @@ class SimAutopilot:
             return self.takeoff(None)
         return 3, f"Mode {name} is not supported by the sim vehicle"
 
+    def _set_ardupilot_mode(self, name: str) -> tuple[int, str]:
+        if name == self.wire_mode:
+            return 0, ""
+        if name == "GUIDED":
+            if self.refuse_offboard:
+                return 4, "Flight mode change failed: GUIDED disabled on this vehicle"
+            self.mode = "OFFBOARD"
+            self.failsafe = None
+            self._guided_stopped = False
+            if not self._offboard_signal():
+                self._hold_here()
+                self._guided_stopped = True  # GUIDED with no target yet holds where it is
+            return 0, ""
+        if name in ARDU_HOLDING:
+            self.mode = "AUTO.LOITER"
+            self._ardu_hold = name
+            self.failsafe = None
+            self._hold_here()
+            return 0, ""
+        if name == "LAND":
+            return self.land()
+        return 3, f"Mode {name} is not supported by the sim vehicle"
+
     def land(self) -> tuple[int, str]:
         if not self.armed:
             return 1, "Land denied: not armed"
@@ -188,8 +281,10 @@ class SimAutopilot:
 
     def takeoff(self, altitude_above_floor: float | None) -> tuple[int, str]:
         if not self.armed:
-            return 1, "Takeoff denied: disarmed"
-        alt = self.params["MIS_TAKEOFF_ALT"] if altitude_above_floor is None else altitude_above_floor
+            return (4, "Takeoff: motors not armed") if self.ardupilot else (1, "Takeoff denied: disarmed")
+        if self.ardupilot and self.mode != "OFFBOARD":
+            return 4, f"Takeoff: not in GUIDED ({self.wire_mode})"  # ArduCopter takes off in GUIDED only
+        alt = self.p["MIS_TAKEOFF_ALT"] if altitude_above_floor is None else altitude_above_floor
         self.mode = "AUTO.TAKEOFF"
         self._hold_here()
         self._takeoff_z = self.floor_z + max(0.5, float(alt))
@@ -229,7 +324,7 @@ class SimAutopilot:
         self.setpoint = sp
 
     def _offboard_signal(self) -> bool:
-        return self.setpoint is not None and self.t - self.setpoint.t <= self.params["COM_OF_LOSS_T"]
+        return self.setpoint is not None and self.t - self.setpoint.t <= self.p["COM_OF_LOSS_T"]
 
     def _hold_here(self) -> None:
         st = self.v.state()
@@ -248,10 +343,12 @@ class SimAutopilot:
         self.auto_disarm()
 
     def _mode_logic(self) -> None:
-        p = self.params
+        p = self.p
         if not self.armed:
             return
-        if self.mode == "OFFBOARD" and not self._offboard_signal():
+        if self.ardupilot:
+            self._ardupilot_logic()
+        elif self.mode == "OFFBOARD" and not self._offboard_signal():
             self.failsafe = "no offboard signal"
             self._failsafe_since = self.t
             self.mode = "AUTO.LOITER"
@@ -274,6 +371,23 @@ class SimAutopilot:
         if idle and self.t - self._armed_since > p["COM_DISARM_PRFLT"] and not self._wants_up():
             self._disarm("Disarmed: no take-off after arming")
 
+    def _ardupilot_logic(self) -> None:
+        a = self.params
+        if self.mode == "OFFBOARD":
+            if not self._offboard_signal() and not self._guided_stopped:
+                self._hold_here()  # GUID_TIMEOUT: ArduCopter stops and holds, still in GUIDED
+                self._guided_stopped = True
+                self.say(4, f"Guided: no target for {a['GUID_TIMEOUT']:.1f} s, stopping")
+            elif self._offboard_signal():
+                self._guided_stopped = False
+        gcs_lost = self._gcs_seen is not None and self.t - self._gcs_seen > a["FS_GCS_TIMEOUT"]
+        flying = not self.landed and self.mode not in ("AUTO.LAND",)
+        if a["FS_GCS_ENABLE"] > 0 and gcs_lost and flying and not self.failsafe:
+            self.failsafe = "GCS heartbeat lost"
+            self.mode = "AUTO.LAND"
+            self._hold_here()
+            self.say(2, "GCS Failsafe: Landing")
+
     def _wants_up(self) -> bool:
         sp = self.setpoint
         if sp is None:
@@ -287,9 +401,12 @@ class SimAutopilot:
         st = self.v.state()
         if not self.armed:
             return np.zeros(3), 0.0
-        p = self.params
+        p = self.p
         v_w, rate = np.zeros(3), 0.0
-        if self.mode == "OFFBOARD" and self.setpoint is not None:
+        if self.mode == "OFFBOARD" and self._guided_stopped:
+            v_w = 1.0 * (self._hold_p - st.p)
+            rate = 2.0 * math.atan2(math.sin(self._hold_yaw - st.yaw), math.cos(self._hold_yaw - st.yaw))
+        elif self.mode == "OFFBOARD" and self.setpoint is not None:
             sp = self.setpoint
             v_w = np.zeros(3) if sp.v_world is None else sp.v_world.copy()
             if sp.p_world is not None:
@@ -302,8 +419,12 @@ class SimAutopilot:
             if self.mode == "AUTO.TAKEOFF":
                 target[2] = self._takeoff_z
                 if abs(st.p[2] - self._takeoff_z) < 0.1 and abs(st.v[2]) < 0.2:
-                    self.mode = "AUTO.LOITER"
                     self._hold_here()
+                    if self.ardupilot:  # ArduCopter stays in GUIDED, holding until it gets a target
+                        self.mode = "OFFBOARD"
+                        self._guided_stopped = not self._offboard_signal()
+                    else:
+                        self.mode = "AUTO.LOITER"
                     self.say(6, "Takeoff complete: holding")
             v_w = 1.0 * (target - st.p)
             if self.mode == "AUTO.TAKEOFF":
@@ -377,7 +498,7 @@ class SimAutopilot:
     def auto_disarm(self) -> None:
         """PX4 disarms COM_DISARM_LAND after a touchdown."""
         touched_down = self.armed and self.landed and self._landed_since is not None
-        if touched_down and self.t - self._landed_since > self.params["COM_DISARM_LAND"] + 0.3:
+        if touched_down and self.t - self._landed_since > self.p["COM_DISARM_LAND"] + 0.3:
             self._disarm("Disarmed after landing")
             self._landed_since = None
 
@@ -399,7 +520,8 @@ class SimAutopilot:
         return {
             "t": round(self.t, 3),
             "armed": self.armed,
-            "mode": self.mode,
+            "mode": self.wire_mode,
+            "autopilot": self.personality,
             "landed": self.landed,
             "failsafe": self.failsafe,
             "position": np.round(st.p, 3).tolist(),

@@ -5,6 +5,10 @@ default): HEARTBEAT, SYS_STATUS and BATTERY_STATUS (a simulated 4S battery), ODO
 FRD, as PX4 streams it), LOCAL_POSITION_NED, ATTITUDE(_QUATERNION), EXTENDED_SYS_STATE, GLOBAL_POSITION_INT and
 HOME_POSITION (a fixed origin), COMMAND_ACK for every command, the PARAM protocol for its PX4 parameters,
 SET_MESSAGE_INTERVAL and REQUEST_MESSAGE. The mode logic is sim/autopilot.py.
+
+``--autopilot ardupilot`` makes it speak as ArduCopter does instead: autopilot ARDUPILOTMEGA with ArduCopter's
+mode numbers, its parameters, no ODOMETRY stream (a companion reads LOCAL_POSITION_NED + ATTITUDE, and a
+request for ODOMETRY is UNSUPPORTED), NAV_TAKEOFF's altitude above home.
 """
 
 from __future__ import annotations
@@ -18,15 +22,17 @@ import numpy as np
 
 from ..config import Settings
 from ..vehicle import frames
-from ..vehicle.mavlink_wire import connection, mavlink, px4_custom_mode, px4_mode_name
+from ..vehicle.mavlink_wire import ARDUCOPTER, ARDUCOPTER_NUMBER, connection, mavlink, px4_custom_mode, px4_mode_name
 from ..world.scene import Scene
-from .autopilot import PARAMS, SimAutopilot
+from .autopilot import SimAutopilot
 from .http_camera import CameraServer, FrameBox
 from .vehicle import MujocoVehicle
 
 log = logging.getLogger(__name__)
 ORIGIN = (47.397742, 8.545594, 488.0)  # lat, lon, alt AMSL of the world origin (PX4 SITL's default home)
 PX4_VERSION = (1 << 24) | (15 << 16) | (0 << 8) | 255  # reported as v1.15.0 (release)
+ARDUPILOT_VERSION = (4 << 24) | (5 << 16) | (7 << 8) | 255  # reported as ArduCopter 4.5.7 (official)
+ARDUPILOT_UNSTREAMED = ("ODOMETRY", "ATTITUDE_QUATERNION")  # ArduCopter does not send these to a companion
 REST_HEIGHT_M = 0.03  # the frame's lowest point is 25 mm below its centre
 DEFAULT_RATES_HZ = {
     "HEARTBEAT": 1.0,
@@ -81,6 +87,7 @@ class SimVehicleServer:
         fps: float = 15.0,
         params: dict | None = None,
         refuse_offboard: bool = False,
+        autopilot: str = "px4",
     ):
         self.settings = settings
         self.scene = scene
@@ -90,10 +97,12 @@ class SimVehicleServer:
         floor = self._floor_z(scene)
         start = np.array([m.start[0], m.start[1], floor + REST_HEIGHT_M])
         self.vehicle = MujocoVehicle(scene, settings, start=start, yaw=yaw)
-        self.ap = SimAutopilot(self.vehicle, params=params, refuse_offboard=refuse_offboard)
+        self.ap = SimAutopilot(self.vehicle, params=params, refuse_offboard=refuse_offboard, personality=autopilot)
         self.conn = connection(mavlink_url, 1, 1)
         self.url = mavlink_url
         self.rates = dict(DEFAULT_RATES_HZ)
+        if self.ap.ardupilot:
+            self.rates = {k: v for k, v in self.rates.items() if k not in ARDUPILOT_UNSTREAMED}
         self._next_send = {k: 0.0 for k in self.rates}
         self.fps = fps
         self.frames = FrameBox()
@@ -243,24 +252,26 @@ class SimVehicleServer:
                 msg.yaw,
                 msg.yaw_rate,
             )
+        elif kind == "HEARTBEAT":
+            self.ap.heartbeat_from(msg.get_srcSystem())
         elif kind == "PARAM_REQUEST_LIST" and self._for_us(msg):
-            for i, name in enumerate(PARAMS):
+            for i, name in enumerate(self.ap.params):
                 self._param_value(name, i)
         elif kind == "PARAM_REQUEST_READ" and self._for_us(msg):
-            names = list(PARAMS)
+            names = list(self.ap.params)
             name = (
                 msg.param_id
                 if msg.param_index < 0
                 else (names[msg.param_index] if msg.param_index < len(names) else "")
             )
             name = name.rstrip("\x00") if isinstance(name, str) else name
-            if name in PARAMS:
+            if name in self.ap.params:
                 self._param_value(name, names.index(name))
         elif kind == "PARAM_SET" and self._for_us(msg):
             name = msg.param_id.rstrip("\x00") if isinstance(msg.param_id, str) else msg.param_id
-            if name in PARAMS:
+            if name in self.ap.params:
                 self.ap.params[name] = float(msg.param_value)
-                self._param_value(name, list(PARAMS).index(name))
+                self._param_value(name, list(self.ap.params).index(name))
         elif kind == "MISSION_REQUEST_LIST" and self._for_us(msg):
             self.conn.mav.mission_count_send(msg.get_srcSystem(), msg.get_srcComponent(), 0)
         elif kind == "TIMESYNC" and msg.tc1 == 0:
@@ -268,7 +279,7 @@ class SimVehicleServer:
 
     def _param_value(self, name: str, index: int) -> None:
         self.conn.mav.param_value_send(
-            name.encode(), self.ap.params[name], mavlink.MAV_PARAM_TYPE_REAL32, len(PARAMS), index
+            name.encode(), self.ap.params[name], mavlink.MAV_PARAM_TYPE_REAL32, len(self.ap.params), index
         )
 
     def _command(self, msg, is_int: bool) -> None:
@@ -279,6 +290,11 @@ class SimVehicleServer:
         ap = self.ap
         if cmd == mavlink.MAV_CMD_COMPONENT_ARM_DISARM:
             result, text = ap.arm() if p[0] >= 0.5 else ap.disarm(force=abs(p[1] - 21196) < 0.5)
+        elif cmd == mavlink.MAV_CMD_DO_SET_MODE and ap.ardupilot:
+            if int(p[1]) in ARDUCOPTER:
+                result, text = ap.set_mode(ARDUCOPTER[int(p[1])])
+            else:
+                result, text = 4, f"Flight mode change failed: unknown mode {int(p[1])}"
         elif cmd == mavlink.MAV_CMD_DO_SET_MODE:
             if int(p[0]) & mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
                 name = px4_mode_name((int(p[1]) << 16) | (int(p[2]) << 24))
@@ -287,6 +303,8 @@ class SimVehicleServer:
                 result, text = 2, "only custom (PX4) modes are supported"
         elif cmd == mavlink.MAV_CMD_NAV_LAND:
             result, text = ap.land()
+        elif cmd == mavlink.MAV_CMD_NAV_TAKEOFF and ap.ardupilot:  # ArduCopter: param7 is above home, m
+            result, text = ap.takeoff(p7 if math.isfinite(p7) and p7 > 0 else None)
         elif cmd == mavlink.MAV_CMD_NAV_TAKEOFF:
             alt = None if not math.isfinite(p7) else p7 - ORIGIN[2] - ap.floor_z
             result, text = ap.takeoff(alt)
@@ -307,6 +325,8 @@ class SimVehicleServer:
     def _set_interval(self, msg_id: int, interval_us: float) -> int:
         name = mavlink.mavlink_map[msg_id].msgname if msg_id in mavlink.mavlink_map else None
         if name not in self.rates and name not in DEFAULT_RATES_HZ:
+            return 3
+        if self.ap.ardupilot and name in ARDUPILOT_UNSTREAMED:
             return 3
         if interval_us < 0:
             self.rates[name] = 0.0
@@ -362,9 +382,13 @@ class SimVehicleServer:
             state = mavlink.MAV_STATE_ACTIVE if ap.armed else mavlink.MAV_STATE_STANDBY
             if ap.failsafe:
                 state = mavlink.MAV_STATE_CRITICAL
-            m.heartbeat_send(
-                mavlink.MAV_TYPE_QUADROTOR, mavlink.MAV_AUTOPILOT_PX4, base, px4_custom_mode(ap.mode), state
-            )
+            if ap.ardupilot:
+                base |= mavlink.MAV_MODE_FLAG_STABILIZE_ENABLED
+                base |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED if ap.wire_mode == "GUIDED" else 0
+                kind, custom = mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA, ARDUCOPTER_NUMBER[ap.wire_mode]
+            else:
+                kind, custom = mavlink.MAV_AUTOPILOT_PX4, px4_custom_mode(ap.mode)
+            m.heartbeat_send(mavlink.MAV_TYPE_QUADROTOR, kind, base, custom, state)
         elif msg_id == mavlink.MAVLINK_MSG_ID_SYS_STATUS:
             b = ap.battery
             health = SENSORS | mavlink.MAV_SYS_STATUS_PREARM_CHECK
@@ -448,7 +472,8 @@ class SimVehicleServer:
                 | mavlink.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
                 | mavlink.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT
             )
-            m.autopilot_version_send(caps, PX4_VERSION, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 1)
+            version = ARDUPILOT_VERSION if ap.ardupilot else PX4_VERSION
+            m.autopilot_version_send(caps, version, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 1)
         else:
             return False
         return True

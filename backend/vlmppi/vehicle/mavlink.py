@@ -136,6 +136,14 @@ class MavlinkVehicle:
                 f"the autopilot on {self.url} sends no local position (ODOMETRY or LOCAL_POSITION_NED + ATTITUDE) "
                 f"within {timeout_s:.0f} s: offboard flight needs a position estimate (vision, mocap, flow, GPS)"
             )
+        # which firmware, for the record: asked once more if the first answer was lost; not worth a longer wait
+        for _ in range(2):
+            wait_until = min(deadline, self._now() + 0.5)
+            while self._now() < wait_until and not self.firmware:
+                time.sleep(0.02)
+            if self.firmware:
+                break
+            self._send_command(mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
         self.restart_clock()
         return self
 
