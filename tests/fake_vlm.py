@@ -20,7 +20,9 @@ def free_port() -> int:
 
 class FakeVlm:
     """behaviour: "answer" (the JSON below), "sleep" (slower than any timeout), "500", "garbage",
-    "fenced", "digit", "out_of_range", "empty"."""
+    "fenced", "digit", "out_of_range", "empty", "think" (a reasoning model: a <think> block with other
+    digits and braces first), "example_first" (an example object echoed before the answer), "float_index",
+    "no_json_schema" (HTTP 400 to response_format json_schema, as older llama.cpp and Ollama answer)."""
 
     def __init__(
         self, answer_index: int = 3, behaviour: str = "answer", sleep_s: float = 3.0, answer_fn=None, fail_every=0
@@ -62,6 +64,20 @@ class FakeVlm:
             return '{"index": 9, "reason": "nine"}'
         if b == "empty":
             return ""
+        if b == "think":
+            return (
+                "<think>The instruction asks for the wall. Options 1 and 2 {left, right}... maybe 0? "
+                f'No. I will answer {{"index": 1}} -- no, {self.answer_index}.</think>\n'
+                f'{{"index": {self.answer_index}, "reason": "thought it through"}}'
+            )
+        if b == "example_first":
+            return (
+                'The format is {"index": 0, "reason": "example"}. My answer: '
+                f'{{"index": {self.answer_index}, "reason": "after the example"}}'
+            )
+        if b == "float_index":
+            return f'{{"index": {self.answer_index}.0, "reason": "a float"}}'
+
         return json.dumps({"index": self.answer_index, "reason": "the fake picked it"})
 
     def _handler(self):
@@ -92,6 +108,19 @@ class FakeVlm:
                 if fake.behaviour == "500" or (fake.fail_every and len(fake.requests) % fake.fail_every == 0):
                     return self._send(
                         500, {"error": {"code": 500, "message": "model overloaded", "status": "INTERNAL"}}
+                    )
+                if (
+                    fake.behaviour == "no_json_schema"
+                    and (body.get("response_format") or {}).get("type") == "json_schema"
+                ):
+                    return self._send(
+                        400,
+                        {
+                            "error": {
+                                "message": "response_format type 'json_schema' is not supported by this server",
+                                "type": "invalid_request_error",
+                            }
+                        },
                     )
                 text = fake.answer_text(body)
                 if self.path.endswith("/chat/completions"):

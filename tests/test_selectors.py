@@ -375,7 +375,9 @@ def test_vlm_failures_are_reported_with_their_cause(make, behaviour, cause):
         assert len(fake.requests) == 1  # exactly one attempt, no silent retry
 
 
-@pytest.mark.parametrize("behaviour,idx", [("fenced", 2), ("digit", 4)])
+@pytest.mark.parametrize(
+    "behaviour,idx", [("fenced", 2), ("digit", 4), ("think", 2), ("example_first", 4), ("float_index", 1)]
+)
 def test_openai_tolerant_parser(behaviour, idx):
     with FakeVlm(behaviour=behaviour, answer_index=idx) as fake:
         assert (
@@ -403,3 +405,21 @@ def test_missing_keys_fail_at_start_up(monkeypatch):
         with pytest.raises(SelectorError) as e:
             make_selector(Settings(), name)
         assert e.value.cause == "config" and env in str(e.value)
+
+
+def test_openai_falls_back_once_when_the_server_refuses_structured_output():
+    """A server that answers 400 to response_format json_schema (older llama.cpp, Ollama): the client says so
+    once, asks again without it, and asks without it from then on; other 4xx are reported as they are."""
+    with FakeVlm(behaviour="no_json_schema", answer_index=2) as fake:
+        sel = openai_selector(fake.url)
+        c = sel.select(a_jpeg(), "x", fake_candidates(), "p")
+        assert (
+            c.index == 2 and "refused" in c.extra["structured_output"] and "json_schema" in c.extra["structured_output"]
+        )
+        assert [("response_format" in r["body"]) for r in fake.requests] == [True, False]
+        c = sel.select(a_jpeg(), "x", fake_candidates(), "p")
+        assert c.index == 2 and len(fake.requests) == 3 and "response_format" not in fake.requests[2]["body"]
+    with FakeVlm(behaviour="500") as fake:  # a 5xx is no refusal of the format: one attempt, its cause
+        with pytest.raises(SelectorError) as e:
+            openai_selector(fake.url).select(a_jpeg(), "x", fake_candidates(), "p")
+        assert e.value.cause == "http" and len(fake.requests) == 1

@@ -59,37 +59,51 @@ class Selector(Protocol):
     def select(self, image_jpeg: bytes | None, instruction: str, candidates: Candidates, prompt: str) -> Choice: ...
 
 
-_FENCE = re.compile(r"```(?:json)?\s*(\{.*?\})\s*```", re.S)
-_OBJ = re.compile(r"\{.*\}", re.S)
+_THINK = re.compile(r"<think>.*?(?:</think>|$)", re.S | re.I)  # a reasoning model's thoughts (Qwen3, R1)
 _DIGIT = re.compile(r"(?<![\d.\-])([0-9])(?!\d|\.\d)")
 
 
+def _json_objects(text: str) -> list:
+    """Every JSON value that starts at a "{" or "[" in the text, in order (prose, fences and all around them)."""
+    dec, out, i = json.JSONDecoder(), [], 0
+    while True:
+        starts = [j for j in (text.find("{", i), text.find("[", i)) if j >= 0]
+        if not starts:
+            return out
+        j = min(starts)
+        try:
+            obj, end = dec.raw_decode(text, j)
+        except (json.JSONDecodeError, ValueError):
+            i = j + 1
+            continue
+        out.append(obj)
+        i = end
+
+
 def parse_choice(text: str | None, available: list[int] | None = None) -> tuple[int, str]:
-    """An index and a reason from a model's answer: JSON, fenced JSON, JSON inside prose, or a lone digit."""
+    """An index and a reason from a model's answer: JSON, fenced JSON, JSON inside prose (the last object
+    with an "index" when there are several: an example echoed first), a reasoning model's <think> block
+    skipped, or a lone digit."""
     if text is None or not str(text).strip():
         raise SelectorError("unparseable", "empty answer")
-    text = str(text).strip()
-    candidates = [text]
-    m = _FENCE.search(text)
-    if m:
-        candidates.insert(0, m.group(1))
-    m = _OBJ.search(text)
-    if m:
-        candidates.append(m.group(0))
-    for c in candidates:
-        try:
-            obj = json.loads(c)
-        except (json.JSONDecodeError, ValueError):
-            continue
-        if isinstance(obj, dict) and "index" in obj:
-            idx = obj["index"]
-            if isinstance(idx, str) and idx.strip().lstrip("-").isdigit():
-                idx = int(idx)
-            if isinstance(idx, bool) or not isinstance(idx, int):
-                raise SelectorError("unparseable", f"index is not an integer: {idx!r}")
-            return _check(idx, available), str(obj.get("reason", "")).strip()[:300]
-        if isinstance(obj, int) and not isinstance(obj, bool):
-            return _check(obj, available), ""
+    text = _THINK.sub(" ", str(text)).strip() or str(text).strip()
+    try:
+        whole = json.loads(text)
+    except (json.JSONDecodeError, ValueError):
+        whole = None
+    if isinstance(whole, int) and not isinstance(whole, bool):
+        return _check(whole, available), ""
+    found = [o for o in _json_objects(text) if isinstance(o, dict) and "index" in o]
+    if found:
+        obj = found[-1]
+        idx = obj["index"]
+        if isinstance(idx, str) and idx.strip().lstrip("-").isdigit():
+            idx = int(idx)
+        if isinstance(idx, float) and idx.is_integer():
+            idx = int(idx)
+        if isinstance(idx, bool) or not isinstance(idx, int):
+            raise SelectorError("unparseable", f"index is not an integer: {idx!r}")
+        return _check(idx, available), str(obj.get("reason", "")).strip()[:300]
     digits = _DIGIT.findall(text)
     if len(set(digits)) == 1:
         return _check(int(digits[0]), available), text[:300] if len(text) > 1 else ""
