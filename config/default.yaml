@@ -87,6 +87,8 @@ planning:
     w_margin: 400.0
     # min gap for a candidate to count feasible
     feasible_clearance_m: 0.0
+    # the contact check's hull grows by this times the state's speed: a fast state needs room for the tracking error (a fast mode that grazed a window frame in its plan touched it in flight)
+    speed_margin_s: 0.03
   routes:
     # J_nav reads the mode's cost-to-go and the guides its route
     enabled: true
@@ -211,6 +213,8 @@ modes:
     w_soft: 300.0
     # the loose safety margin of the hull
     eps_loose_m: 0.06
+    # weight of ||e_lat||^2 to its route (not in eq. 10): the same side of every obstacle across seeds, where a faster gap or an overflight tempted some seeds
+    w_route: 6.0
 control:
   kp_pos: 1.5
   ki_pos: 0.1

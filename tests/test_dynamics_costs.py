@@ -144,6 +144,15 @@ def test_collisions_catch_thin_walls_and_stay_crashed():
     assert hit.tolist() == [[False, True, True]]
 
 
+def test_the_contact_hull_grows_with_the_speed():
+    """A state 0.18 m from an obstacle is free at rest (hull 0.16 m) and in contact at 1 m/s (0.16 + 0.03 m)."""
+    d = torch.tensor([[1.0, 0.18, 1.0]])
+    step = torch.full((1, 3), 0.05)
+    for speed, crashed in ((0.0, False), (1.0, True)):
+        hull = costs.contact_radius(0.16, torch.full((1, 3), speed), 0.03)
+        assert bool(costs.collisions(d, torch.tensor(1.0), step, hull)[0, 1]) is crashed
+
+
 def test_bias_decays_as_gamma_to_the_t(settings, apartment, apartment_esdf):
     from vlmppi.planning.ensemble import MppiEnsemble
 

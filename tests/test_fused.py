@@ -125,7 +125,7 @@ def test_each_term_matches_the_reference(settings, apartment, apartment_esdf, be
         r, nav.w_goal, nav.w_terminal, nav.w_speed, ens.v_max, nav.w_yaw, ens.yaw_goal, nav.w_arrive
     )
     close(out[0], nav_ref)
-    hit = costs.collisions(r.d, ens._d0, steps, ens.radius)
+    hit = costs.collisions(r.d, ens._d0, steps, costs.contact_radius(ens.radius, r.speed, col.speed_margin_s))
     close(out[1], costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, ens.w_margin))
     close(out[2], costs.control_cost(u, ens.inv_sigma2, nav.w_ctrl))
     close(out[3], ens.guide(r, z_now), 2e-4)

@@ -147,6 +147,38 @@ def test_a_hug_crossing_to_the_other_side_through_one_opening_keeps_off_its_edge
         assert "left side is blocked" in f.summary["route_fallback"]
 
 
+def test_a_fast_mode_through_a_window_keeps_room_for_its_tracking(quiet, tmp_path):
+    """Generated room 8263: a partition whose one window is routed with 0.06 m to spare. aggressive's plans
+    grazed the window frame (hull gap 0.001 m) at 1.4 m/s and the tracked flight touched it (seeds 2 and 3
+    of five). The contact check's hull grows with the speed (planning.collision.speed_margin_s): the plans
+    keep room to track, and every seed passes the window with a positive gap."""
+    room_ = generate_room(8263)
+    path = tmp_path / "room.xml"
+    path.write_text(room_.xml)
+    scene = load_scene(str(path), quiet.world.scenes_dir, start=_csv(room_.start), goal=_csv(room_.goal))
+    for seed in (2, 3):
+        f = fly_mode(quiet, scene, KEYS.index("aggressive"), seed=seed, record=False)
+        assert f.summary["outcome"] == "goal" and f.summary["min_clearance_m"] > 0.0, f.summary
+
+
+def test_aggressive_keeps_to_its_route_across_seeds(quiet, tmp_path):
+    """Generated room 8434: aggressive's route goes round an ellipsoid that a fast climb clears; without
+    its route term two seeds of five overflew it and three went round (RMSE 0.38-0.44 m). With it every
+    seed takes the route's way (RMSE <= 0.25 m, the paper's repeatability)."""
+    from vlmppi.runtime.metrics import intra_mode_rmse
+
+    room_ = generate_room(8434)
+    path = tmp_path / "room.xml"
+    path.write_text(room_.xml)
+    scene = load_scene(str(path), quiet.world.scenes_dir, start=_csv(room_.start), goal=_csv(room_.goal))
+    tracks = []
+    for seed in range(5):
+        f = fly_mode(quiet, scene, KEYS.index("aggressive"), seed=seed, record=False)
+        assert f.summary["outcome"] == "goal", f.summary
+        tracks.append(np.array([s.p for s in f.result.track]))
+    assert intra_mode_rmse(tracks) <= 0.25
+
+
 def _csv(v):
     return ",".join(f"{x:.4f}" for x in v)
 

@@ -74,6 +74,13 @@ class CollisionConfig(BaseModel):
     eps_nom_m: float = Field(0.15, ge=0, description="nominal safety gap beyond the radius")
     w_margin: float = Field(400.0, ge=0, description="weight of the nominal-margin violation (squared)")
     feasible_clearance_m: float = Field(0.0, description="min gap for a candidate to count feasible")
+    speed_margin_s: float = Field(
+        0.03,
+        ge=0,
+        le=0.5,
+        description="the contact check's hull grows by this times the state's speed: a fast state needs room for "
+        "the tracking error (a fast mode that grazed a window frame in its plan touched it in flight)",
+    )
 
 
 class NavConfig(BaseModel):

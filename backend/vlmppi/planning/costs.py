@@ -148,14 +148,22 @@ def nav_cost(
     return cost
 
 
-def collisions(d: torch.Tensor, d0: torch.Tensor | float, step_len: torch.Tensor, radius: float) -> torch.Tensor:
+def contact_radius(radius: float, speed: torch.Tensor, speed_margin_s: float) -> torch.Tensor:
+    """The hull the contact check uses: the drone's radius grown by speed_margin_s x speed (the room a fast
+    state needs for the tracking error)."""
+    return speed * speed_margin_s + radius
+
+
+def collisions(
+    d: torch.Tensor, d0: torch.Tensor | float, step_len: torch.Tensor, radius: float | torch.Tensor
+) -> torch.Tensor:
     """Bool (..., H): the state at step t, or the segment that led to it, is in collision.
 
-    A state collides when the drone's radius reaches into an obstacle (d < r). A segment from a to b
-    can cross a thin wall with both ends free; it is certainly free when the two free balls of radius
-    d(a), d(b) cover it (d(a) + d(b) >= |b - a|), so a segment they do not cover counts as a crossing.
-    Once crashed, a rollout stays crashed: the flag is carried to the end of the horizon, so no cheap
-    path lies through an obstacle."""
+    A state collides when its hull (``radius``, per state: ``contact_radius``) reaches into an obstacle.
+    A segment from a to b can cross a thin wall with both ends free; it is certainly free when the two
+    free balls of radius d(a), d(b) cover it (d(a) + d(b) >= |b - a|), so a segment they do not cover
+    counts as a crossing. Once crashed, a rollout stays crashed: the flag is carried to the end of the
+    horizon, so no cheap path lies through an obstacle."""
     d_prev = torch.nn.functional.pad(d[..., :-1], (1, 0), value=float(d0))
     hit = (d_prev + d < step_len).logical_or_(d < radius)
     return torch.cummax(hit.to(torch.uint8), dim=-1).values.bool()

@@ -235,7 +235,7 @@ class MppiEnsemble:
         J = costs.nav_cost(
             r, nav.w_goal, nav.w_terminal, nav.w_speed, self.v_max, nav.w_yaw, self.yaw_goal, nav.w_arrive
         )
-        hit = costs.collisions(d, self._d0, steps, self.radius)
+        hit = costs.collisions(d, self._d0, steps, costs.contact_radius(self.radius, r.speed, col.speed_margin_s))
         J += costs.collision_cost(r, hit, col.hit_cost, col.eps_nom_m, self.w_margin)
         J += costs.control_cost(u, self.inv_sigma2, nav.w_ctrl)
         J.addcmul_(r.fade, self.guide(r, z_now), value=self.cfg.guide_weight)

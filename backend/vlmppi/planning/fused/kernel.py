@@ -122,7 +122,8 @@ def _cost_step(n0, vx, vy, vz, pz, yaw, step_len, d, fr, d_prev, crashed, S, e0,
         gap = dd - radius
         speed = math.sqrt(wx * wx + wy * wy + wz * wz)
         phi = terms.fade(dist_h, cst)
-        c = max(crashed[n], f32(terms.contact(d_prev[n], dd, step_len[n], radius)))  # crashed to the end
+        hull = terms.contact_radius(radius, speed, cst)
+        c = max(crashed[n], f32(terms.contact(d_prev[n], dd, step_len[n], hull)))  # crashed to the end
         crashed[n], d_prev[n] = c, dd
         J = terms.nav_cost(dist_nav, speed, v_max, yaw[n], phi, cst) + terminal * dist_nav
         J += terms.collision_cost(c, gap, w_margin, cst)
@@ -360,7 +361,8 @@ def score_terms(p, v, yaw, u, d, step_len, d0, z_now, coef, per_step, const, gri
                 v_long = wx * lx + wy * ly
                 speed = math.sqrt(wx * wx + wy * wy + wz * wz)
                 phi = terms.fade(dist_h, cst)
-                crashed = max(crashed, f32(terms.contact(d_prev, dd, step_len[k, n, h], radius)))
+                hull = terms.contact_radius(radius, speed, cst)
+                crashed = max(crashed, f32(terms.contact(d_prev, dd, step_len[k, n, h], hull)))
                 d_prev = dd
                 v_goal = terms.goal_speed(wx, wy, wz, gx, gy, gz, inv_g)
                 e_axis_sq = terms.axis_deviation_sq(z, e0, z_axis)

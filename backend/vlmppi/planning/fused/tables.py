@@ -75,8 +75,9 @@ N_STEP = 3
     C_INV_LENGTH,  # 1 / horizontal start-goal length
     C_RISE,  # goal z - start z
     C_YAW_GOAL,
-) = range(28)
-N_CONST = 28
+    C_SPEED_MARGIN,  # the contact hull grows by this x speed
+) = range(29)
+N_CONST = 29
 
 _PAPER_MODES = {m.key: m for m in (Shortest, SafeCenter, LeftHug, RightHug, HighFly, Aggressive)}
 
@@ -115,7 +116,7 @@ def mode_coefficients(mode, mc, v_max: float, w_margin: float, t: np.ndarray, ho
         s[W_VLONG], s[W_SPEED_GUIDE] = -alpha, mc.eta_max * t / horizon_s
         s[OFFSET] = alpha * v_max
     elif key == "aggressive":  # eq. 10
-        c[BETA], c[W_SOFT], c[EPS_LOOSE] = mc.beta, mc.w_soft, mc.eps_loose_m
+        c[BETA], c[W_SOFT], c[EPS_LOOSE], c[W_AXIS] = mc.beta, mc.w_soft, mc.eps_loose_m, mc.w_route
         s[OFFSET] = mc.beta * v_max
     return c, s
 
@@ -136,6 +137,7 @@ def shared_constants(cfg, mission, radius_m: float, yaw_goal: float) -> np.ndarr
     c[C_INV_LENGTH] = 1.0 / float(np.hypot(*(goal - start)[:2]))
     c[C_RISE] = goal[2] - start[2]
     c[C_YAW_GOAL] = yaw_goal
+    c[C_SPEED_MARGIN] = col.speed_margin_s
     return c.astype(np.float32)
 
 

@@ -164,9 +164,16 @@ def nav_cost(dist, speed, v_max, yaw, phi, const):
 
 @jit
 def contact(d_prev, d, step_len, radius):
-    """costs.collisions for one step: the state's hull reaches an obstacle, or the segment that led to
-    it is not covered by the two free balls of radius d_prev and d (it may cross a thin wall)."""
+    """costs.collisions for one step: the state's hull (``radius``: the drone's, grown with the speed, see
+    ``contact_radius``) reaches an obstacle, or the segment that led to it is not covered by the two free
+    balls of radius d_prev and d (it may cross a thin wall)."""
     return (d_prev + d < step_len) | (d < radius)
+
+
+@jit
+def contact_radius(radius, speed, const):
+    """costs.contact_radius: the hull the contact check uses at this speed."""
+    return radius + const[T.C_SPEED_MARGIN] * speed
 
 
 @jit
@@ -272,6 +279,7 @@ def const_tuple(c):
         c[25],
         c[26],
         c[27],
+        c[28],
     )
 
 
