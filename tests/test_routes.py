@@ -137,10 +137,7 @@ def test_a_hug_crossing_to_the_other_side_through_one_opening_keeps_off_its_edge
     crosses back left. With the side terms in its cost-to-go (J_nav) the field pulled the drone back left
     as soon as it was through, round the partition's end: seeds 0 and 1 touched it. The route carries
     the side; the field leads along it."""
-    room_ = generate_room(9021)
-    path = tmp_path / "room.xml"
-    path.write_text(room_.xml)
-    scene = load_scene(str(path), quiet.world.scenes_dir, start=_csv(room_.start), goal=_csv(room_.goal))
+    scene = generated_scene(quiet, tmp_path, 9021)
     for seed in (0, 1):
         f = fly_mode(quiet, scene, KEYS.index("left_hug"), seed=seed, record=False)
         assert f.summary["outcome"] == "goal", f.summary
@@ -152,10 +149,7 @@ def test_a_fast_mode_through_a_window_keeps_room_for_its_tracking(quiet, tmp_pat
     grazed the window frame (hull gap 0.001 m) at 1.4 m/s and the tracked flight touched it (seeds 2 and 3
     of five). The contact check's hull grows with the speed (planning.collision.speed_margin_s): the plans
     keep room to track, and every seed passes the window with a positive gap."""
-    room_ = generate_room(8263)
-    path = tmp_path / "room.xml"
-    path.write_text(room_.xml)
-    scene = load_scene(str(path), quiet.world.scenes_dir, start=_csv(room_.start), goal=_csv(room_.goal))
+    scene = generated_scene(quiet, tmp_path, 8263)
     for seed in (2, 3):
         f = fly_mode(quiet, scene, KEYS.index("aggressive"), seed=seed, record=False)
         assert f.summary["outcome"] == "goal" and f.summary["min_clearance_m"] > 0.0, f.summary
@@ -167,10 +161,7 @@ def test_aggressive_keeps_to_its_route_across_seeds(quiet, tmp_path):
     seed takes the route's way (RMSE <= 0.25 m, the paper's repeatability)."""
     from vlmppi.runtime.metrics import intra_mode_rmse
 
-    room_ = generate_room(8434)
-    path = tmp_path / "room.xml"
-    path.write_text(room_.xml)
-    scene = load_scene(str(path), quiet.world.scenes_dir, start=_csv(room_.start), goal=_csv(room_.goal))
+    scene = generated_scene(quiet, tmp_path, 8434)
     tracks = []
     for seed in range(5):
         f = fly_mode(quiet, scene, KEYS.index("aggressive"), seed=seed, record=False)
@@ -181,6 +172,14 @@ def test_aggressive_keeps_to_its_route_across_seeds(quiet, tmp_path):
 
 def _csv(v):
     return ",".join(f"{x:.4f}" for x in v)
+
+
+def generated_scene(settings, tmp_path, seed: int):
+    """The generated room of ``seed`` (vlmppi scenes generate), written and loaded with its mission."""
+    room_ = generate_room(seed)
+    path = tmp_path / "room.xml"
+    path.write_text(room_.xml)
+    return load_scene(str(path), settings.world.scenes_dir, start=_csv(room_.start), goal=_csv(room_.goal))
 
 
 def test_the_progress_watch_reports_a_stall_and_recovers(quiet, tmp_path):
