@@ -21,6 +21,8 @@ ROUTE_ASPECTS = frozenset({"side", "height", "wall"})  # where the drone goes, n
 _O = r"(?:the |a |an |all |any |most |some |much |those |these |this |that )?"
 _THINGS = r"(?:obstacles?|things?|anything|everything|stuff|objects?|furniture|it|them)"
 LEXICON: list[tuple[str, tuple, tuple | None]] = [
+    # words that look like cues and are none: "a quick question"
+    (r"\bquick (?:question|one|check|note|word|update|thing)\b", (), None),
     # directness
     (
         r"(?:short(?:est)?|quickest|fastest|most direct|direct|straight(?:est)?) (?:route|path|way|line)",
@@ -87,7 +89,7 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
         r"|\bfull send\b|get a move on|\bmove it\b|\burgent(?:ly)?\b|as soon as (?:you can|possible)|\bfull speed\b"
         r"|\bbolt\b|\bblast\b|\bscramble\b|\bwarp speed\b|\bturbo\b|\bmax(?:imum)? (?:speed|velocity)\b"
         r"|\bzoom(?:ies|ing)?\b|\bburn it\b|seconds? counts?|every second|time is (?:everything|of the essence)"
-        r"|\bspeedrun\b",
+        r"|\bspeedrun\b|make tracks|like the clappers",
         (("speed", 1.0),),
         None,
     ),
@@ -121,7 +123,8 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
     (r"\bgentl[ey]\b|\bnervous\b", (("clearance", 0.5), ("speed", -0.5)), None),
     (
         r"\bgingerly\b|\bdelicately\b|\bprudent(?:ly)?\b|\bwar(?:y|ily)\b|\bconservative(?:ly)?\b"
-        r"|\btake it easy\b|\beasy does it\b|\btiptoe\b|\bcushion\b|\bbuffer\b|steer clear",
+        r"|\btake it easy\b|\beasy does it\b|\btiptoe\b|\bcushion\b|\bbuffer\b|steer clear|like glass"
+        r"|softly softly|no heroics|kid gloves",
         (("clearance", 1.0),),
         None,
     ),
@@ -162,7 +165,8 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
     ),
     (
         r"\bceiling\b|\babove\b|\bsoar\b|\blift\b|(?:go|fly|move|get|climb|stay|head) up\b|\bup high\b"
-        r"|\bup top\b|\bup there\b|top of the room|(?:at|near|by|along|toward|towards|to) the top\b|\bupper\b"
+        r"|\bup top\b|\bup there\b|top (?:layer |part |level |section |half )?of the room"
+        r"|(?:at|near|by|along|toward|towards|to) the top\b|\bupper\b"
         r"|\bskyward|\broof\b|\baloft\b",
         (("height", 1.0),),
         None,
@@ -235,6 +239,7 @@ REFER_BACK = re.compile(
 # drifting off a wall is a complaint: the wall is wanted, whatever negates the drift
 DRIFT = re.compile(
     r"(?:\b(?:drift|float|stray|wander|slid|slip|veer|mov|get|gett|go|com)\w* (?:away from|off(?: of)?)"
+    r"|\b(?:leav\w*|let go of|los[et]\w*|abandon\w*)"
     r"|\btoo far (?:away )?from) (?:the |that |your )?"
     r"(left|port|portside|right|starboard)(?: hand)?(?: side)? (?:walls?|side|edge)\b"
 )
@@ -244,7 +249,7 @@ NOT_ROUTE = re.compile(
     r"|wait|return|go back|come back|turn around|spin|rotate|yaw|take off|degrees"
     # manoeuvres and errands that are no route to the goal
     r"|orbit(?:ing)?|circl(?:e|ing)|loops?|spiral|flip|barrel roll|backwards?|sideways|upside down|zig ?zag|dance"
-    r"|bring|fetch|deliver|pick up|grab|carry|drop off|scan(?:ning)?|count(?:ing)?|search(?:ing)?"
+    r"|bring|fetch|deliver|pick up|grab|carry|drop off|send me|show me|scan(?:ning)?|count(?:ing)?|search(?:ing)?"
     r"|look (?:for|at|around)|find|inspect|check|photo(?:graph)?s?"
     r"|pictures?|film|record(?:ing)?|video|camera|battery|propellers?|motors?|lights?|music|temperature"
     r"|follow(?:ing)? (?:me|us|him|her|them|(?:the|that|this|my|a|your) (?!(?:\w+ )?(?:walls?|edges?|sides?|left"
@@ -261,16 +266,29 @@ QUESTION = re.compile(
 # a clause about the drone's devices or the camera, not the route ("zoom the camera in on the shelf")
 OFF_TOPIC = re.compile(
     r"\b(?:camera|photo(?:graph)?s?|pictures?|video|battery|propellers?|motors?|lights?|music|temperature"
-    r"|zoom (?:in|out))\b"
+    r"|zoom (?:in|out)|sd card|memory card)\b"
 )
-# words of other languages operators mix in, read as their English cue word
+# words of other languages operators mix in (French, Spanish, Italian, Portuguese, German; accents folded),
+# read as their English cue word
 FOREIGN = {
-    "gauche": "left", "izquierda": "left", "sinistra": "left", "droite": "right", "derecha": "right",
-    "destra": "right", "rechts": "right", "rapide": "fast", "rapido": "fast", "schnell": "fast", "vite": "fast",
-    "lento": "slowly", "langsam": "slowly", "lentement": "slowly", "cuidado": "careful", "vorsicht": "careful",
-    "prudence": "careful", "haut": "high", "hoch": "high", "court": "short", "corto": "short", "kurz": "short",
-    "chemin": "way", "camino": "way", "weg": "way", "mur": "wall", "pared": "wall", "wand": "wall",
+    "gauche": "left", "izquierda": "left", "sinistra": "left", "esquerda": "left", "links": "left",
+    "droite": "right", "derecha": "right", "destra": "right", "direita": "right", "rechts": "right",
+    "rapide": "fast", "rapido": "fast", "rapida": "fast", "rapidissimo": "fast", "veloce": "fast",
+    "schnell": "fast", "vite": "fast", "velocidad": "speed", "velocidade": "speed", "velocita": "speed",
+    "vitesse": "speed", "lento": "slowly", "langsam": "slowly", "lentement": "slowly", "cuidado": "careful",
+    "vorsicht": "careful", "vorsichtig": "careful", "prudence": "careful", "prudemment": "carefully",
+    "prudente": "careful", "calma": "careful", "attenzione": "careful", "haut": "high", "hoch": "high",
+    "oben": "high", "alto": "high", "alta": "high", "altura": "altitude", "altezza": "altitude",
+    "plafond": "ceiling", "techo": "ceiling", "teto": "ceiling", "soffitto": "ceiling", "decke": "ceiling",
+    "court": "short", "corto": "short", "corta": "short", "kurz": "short", "kurzester": "shortest",
+    "breve": "short", "chemin": "way", "camino": "way", "ruta": "route", "percorso": "route", "weg": "way",
+    "mur": "wall", "pared": "wall", "parede": "wall", "parete": "wall", "muro": "wall", "wand": "wall",
+    "milieu": "middle", "medio": "middle", "mitte": "middle", "centro": "center", "lejos": "far",
+    "lontano": "far", "loin": "far", "entlang": "along",
 }  # fmt: skip
+# a few Japanese cue words (operators type them amid English)
+KANJI = {"左": " left ", "右": " right ", "壁": " wall ", "真ん中": " middle ", "慎重": " careful ",
+         "全速力": " full speed ", "天井": " ceiling ", "最短": " shortest ", "高く": " high "}  # fmt: skip
 FILLER = re.compile(
     r"\b(?:please|plz|pls|kindly|thanks|thank you|could you|would you|can you|will you|would you mind"
     r"|if you do not mind|i think|i would rather|i would like|i need you|i want you to|i want|let us|okay|ok"
@@ -343,7 +361,7 @@ RELATIONS: list[tuple[str, str]] = [
 NOT_A_THING = frozenset(
     _words(
         """
-        everything anything something it them top obstacle obstacles stuff things thing furniture clutter way room
+        everything anything something it them top obstacle obstacles stuff things thing furniture clutter way room place
         space side left right end goal target middle centre center floor ground ceiling most all some any much
         walls wall to on in at there here and or of with the a an
         """
@@ -361,7 +379,7 @@ SHORTHAND = {"lft": "left", "rght": "right", "rgt": "right", "fst": "fast", "slw
 # negation ends at these: "no detours, just the shortest way"
 NEGATION_STOP = re.compile(
     r"\b(?:just|only|instead|simply|rather)\b|\band (?:then )?(?=(?:hug|stay|keep|go|fly|get|take|follow|head|move"
-    r"|stick|use|make|be|hold|fly|climb|rise|ride|skim|zip|rush|race|hurry|cruise|pass|come|run|steer)\b)"
+    r"|stick|use|make|be|hold|fly|climb|rise|ride|skim|zip|rush|race|hurry|cruise|pass|come|run|steer|floor)\b)"
 )
 # the plain negators; the others (avoid, away from, stay off, ...) can themselves be negated
 PURE_NEGATOR = frozenset({"not", "no", "never", "nothing", "neither", "nor", "without"})

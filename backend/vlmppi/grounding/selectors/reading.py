@@ -22,6 +22,7 @@ asks for no route.
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -40,6 +41,7 @@ from .lexicon import (
     HOMOPHONES,
     IMPERATIVE,
     INDEX,
+    KANJI,
     LEFT_WORDS,
     LEXICON,
     LOCATIVE,
@@ -104,6 +106,9 @@ class Reading:
 
 def normalise(text: str) -> str:
     t = text.lower().replace("\u2019", "'").replace("\u2018", "'")
+    for word, english in KANJI.items():
+        t = t.replace(word, english)
+    t = "".join(ch for ch in unicodedata.normalize("NFKD", t) if not unicodedata.combining(ch))  # más -> mas
     for pattern, repl in CONTRACTIONS:
         t = re.sub(pattern, repl, t)
     t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)  # left-hand, high-fly
@@ -359,9 +364,9 @@ CLOSE_TO_IT = re.compile(
     r"\b(?:close|near|tight|hard|snug|against|along|next|beside|skim\w*|hug\w*|brush\w*)"
     r"(?: up)?(?: against| to| along| by)? (?:them|it|those|these|that)\b"
 )
-CLOSE_NEXT = re.compile(
-    r" (?:really |very |real |nice and |good and )?(?:close|tight|near|snug)\b"
-)  # "... really close"
+CLOSE_NEXT = re.compile(  # "... really close", "... within arm's reach"
+    r" (?:really |very |real |nice and |good and )?(?:close|tight|near|snug)\b| within (?:an )?arms? (?:reach|length)"
+)
 
 
 def _read_relations(r: Reading, c: _Clause) -> None:
