@@ -162,7 +162,9 @@ def test_an_ardupilot_vehicle_guided_takeoff_the_mission_and_land_without_odomet
     ATTITUDE); the record names the firmware; LAND at the goal disarms on the floor."""
     with SimVehicle("--autopilot", "ardupilot") as sv:
         assert sv.status()["mode"] == "STABILIZE"  # ArduCopter boots in STABILIZE
-        fly = Fly(sv, cloud, "--goal", "6,0,1", "--takeoff", "--mode", "right_hug", env=RELAXED, camera=False)
+        # the goal over open floor: the autopilot's LAND at the end comes straight down (at 6,0 the dining
+        # table's edge is within the drone's radius)
+        fly = Fly(sv, cloud, "--goal", "8,0,1", "--takeoff", "--mode", "right_hug", env=RELAXED, camera=False)
         rc, res = fly.wait()
         assert rc == 0, fly.stderr()
         assert res["reached_goal"] and not res["collided"] and res["outcome"] == "goal", res
