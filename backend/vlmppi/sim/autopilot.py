@@ -165,8 +165,6 @@ class SimAutopilot:
         a = self.params
         return {
             "COM_OF_LOSS_T": a["GUID_TIMEOUT"],
-            "COM_FAIL_ACT_T": 0.0,  # (unused: ArduCopter's own logic is _ardupilot_logic)
-            "COM_OBL_RC_ACT": 5.0,
             "COM_DISARM_LAND": 1.0,
             "COM_DISARM_PRFLT": a["DISARM_DELAY"],
             "MIS_TAKEOFF_ALT": a["PILOT_TKOFF_ALT"] / 100.0,

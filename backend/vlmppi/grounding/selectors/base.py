@@ -16,9 +16,10 @@ class SelectorError(Exception):
     """A selection that produced no usable index. ``cause`` is one word: timeout, http, connection,
     unparseable, out_of_range, infeasible, no_match, config."""
 
-    def __init__(self, cause: str, message: str):
+    def __init__(self, cause: str, message: str, status: int | None = None):
         super().__init__(message)
         self.cause = cause
+        self.status = status  # the HTTP status, for cause "http"
 
 
 @dataclass

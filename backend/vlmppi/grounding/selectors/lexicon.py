@@ -189,7 +189,8 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
     ),
     (r"(?:close|near|next) (?:to )?" + _O + r"(?:\w+ )?walls?", (("wall", 1.0),), (("wall", -1.0), ("clearance", 1.0))),
 ]
-SIDE = re.compile(r"\b(left|port|portside|right|starboard)\b")
+_SIDES = r"(left|port|portside|right|starboard)"  # group 1: the side word
+SIDE = re.compile(r"\b" + _SIDES + r"\b")
 LEFT_WORDS = frozenset({"left", "port", "portside"})
 # a side word that is not a direction: "right now", "all right", "what is left"
 NOT_A_SIDE = re.compile(
@@ -219,10 +220,14 @@ LOCATIVE = re.compile(
 # a clause that describes the room rather than asking ("kids are playing on the left", "the left lane is for
 # forklifts"): a be-verb, no imperative first and no wish in it
 DESCRIPTIVE = re.compile(r"\b(?:is|are|was|were)\b")
+# verbs that ask for a motion (an imperative starts with one; "and" + one starts a new request)
+_MOVE_VERBS = (
+    r"hug|stay|keep|go|fly|get|take|follow|head|move|stick|use|make|be|hold|climb|rise|ride|skim|zip|rush|race"
+    r"|hurry|cruise|pass|come|run|steer"
+)
 IMPERATIVE = re.compile(
-    r"^ *(?:please |now )?(?:hug|stay|keep|go|fly|get|take|follow|head|move|stick|use|make|be|hold|climb|rise|ride"
-    r"|skim|zip|rush|race|hurry|cruise|pass|come|run|steer|turn|veer|favou?r|lean|shift|slide|bank|swing|aim|try|do"
-    r"|let|avoid|give|maintain|remain|fly|travel|proceed|navigate|route)\b"
+    r"^ *(?:please |now )?(?:" + _MOVE_VERBS + r"|turn|veer|favou?r|lean|shift|slide|bank|swing|aim|try|do"
+    r"|let|avoid|give|maintain|remain|travel|proceed|navigate|route)\b"
     r"|\b(?:want|need|would like|should|must|have to|has to|please|better)\b"
 )
 # what a described side means: obstructed (against it), approved or open (for it), else nothing
@@ -240,8 +245,7 @@ REFER_BACK = re.compile(
 DRIFT = re.compile(
     r"(?:\b(?:drift|float|stray|wander|slid|slip|veer|mov|get|gett|go|com)\w* (?:away from|off(?: of)?)"
     r"|\b(?:leav\w*|let go of|los[et]\w*|abandon\w*)"
-    r"|\btoo far (?:away )?from) (?:the |that |your )?"
-    r"(left|port|portside|right|starboard)(?: hand)?(?: side)? (?:walls?|side|edge)\b"
+    r"|\btoo far (?:away )?from) (?:the |that |your )?" + _SIDES + r"(?: hand)?(?: side)? (?:walls?|side|edge)\b"
 )
 SPACE_WORDS = re.compile(r"\b(?:space|open|free|clear|room|empty|wider)\b")
 NOT_ROUTE = re.compile(
@@ -250,8 +254,7 @@ NOT_ROUTE = re.compile(
     # manoeuvres and errands that are no route to the goal
     r"|orbit(?:ing)?|circl(?:e|ing)|loops?|spiral|flip|barrel roll|backwards?|sideways|upside down|zig ?zag|dance"
     r"|bring|fetch|deliver|pick up|grab|carry|drop off|send me|show me|scan(?:ning)?|count(?:ing)?|search(?:ing)?"
-    r"|look (?:for|at|around)|find|inspect|check|photo(?:graph)?s?"
-    r"|pictures?|film|record(?:ing)?|video|camera|battery|propellers?|motors?|lights?|music|temperature"
+    r"|look (?:for|at|around)|find|inspect|check|film|record(?:ing)?"  # (the drone's devices: OFF_TOPIC)
     r"|follow(?:ing)? (?:me|us|him|her|them|(?:the|that|this|my|a|your) (?!(?:\w+ )?(?:walls?|edges?|sides?|left"
     r"|right|lines?|path|route|track|perimeter|boundary|contour|curve|trajectory|one|option)\b)\w+))\b"
 )
@@ -378,8 +381,16 @@ SHORTHAND = {"lft": "left", "rght": "right", "rgt": "right", "fst": "fast", "slw
              "cntr": "center", "ctr": "center", "shrtst": "shortest", "wll": "wall", "strt": "straight"}  # fmt: skip
 # negation ends at these: "no detours, just the shortest way"
 NEGATION_STOP = re.compile(
-    r"\b(?:just|only|instead|simply|rather)\b|\band (?:then )?(?=(?:hug|stay|keep|go|fly|get|take|follow|head|move"
-    r"|stick|use|make|be|hold|fly|climb|rise|ride|skim|zip|rush|race|hurry|cruise|pass|come|run|steer|floor)\b)"
+    r"\b(?:just|only|instead|simply|rather)\b|\band (?:then )?(?=(?:" + _MOVE_VERBS + r"|floor)\b)"
 )
 # the plain negators; the others (avoid, away from, stay off, ...) can themselves be negated
 PURE_NEGATOR = frozenset({"not", "no", "never", "nothing", "neither", "nor", "without"})
+
+# "keep the desks on your left and stay close to them": the thing kept beside is also hugged
+CLOSE_TO_IT = re.compile(
+    r"\b(?:close|near|tight|hard|snug|against|along|next|beside|skim\w*|hug\w*|brush\w*)"
+    r"(?: up)?(?: against| to| along| by)? (?:them|it|those|these|that)\b"
+)
+CLOSE_NEXT = re.compile(  # "... really close", "... within arm's reach"
+    r" (?:really |very |real |nice and |good and )?(?:close|tight|near|snug)\b| within (?:an )?arms? (?:reach|length)"
+)

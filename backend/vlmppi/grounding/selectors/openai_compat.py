@@ -82,14 +82,12 @@ class OpenAISelector:
         except oa.APIConnectionError as e:
             raise SelectorError("connection", f"cannot reach {self.cfg.base_url}: {e.__cause__ or e}") from None
         except oa.APIStatusError as e:
-            err = SelectorError("http", f"HTTP {e.status_code}: {str(e)[:200]}")
-            err.status = e.status_code
-            raise err from None
+            raise SelectorError("http", f"HTTP {e.status_code}: {str(e)[:200]}", status=e.status_code) from None
 
     @staticmethod
     def _refuses_structured_output(e: SelectorError) -> bool:
         """A 400/422 that names the response format or its schema (not a bad key, a missing model, a 5xx)."""
         text = str(e).lower()
-        return getattr(e, "status", None) in (400, 422) and any(
+        return e.status in (400, 422) and any(
             w in text for w in ("response_format", "json_schema", "structured", "grammar", "schema")
         )

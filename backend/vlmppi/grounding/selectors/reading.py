@@ -31,6 +31,8 @@ from .lexicon import (
     ASPECTS,
     CANDIDATE_NOUN,
     CLAUSE,
+    CLOSE_NEXT,
+    CLOSE_TO_IT,
     COLOUR_SYNONYMS,
     CONTRACTIONS,
     CUE_WORDS,
@@ -138,11 +140,9 @@ def _common_words() -> frozenset[str]:
     return frozenset(w for w, i in _vocabulary().items() if i < 12000)
 
 
-def _is_a_word(w: str) -> bool:
-    """In the vocabulary, or an inflection of a word in it ("racking": rack, "shelving": shelve)."""
+def _is_inflection(w: str) -> bool:
+    """An inflection of a word in the vocabulary ("racking": rack, "shelving": shelve)."""
     vocab = _vocabulary()
-    if w in vocab:
-        return True
     for suffix in ("ing", "ed", "es", "s"):
         stem = w[: -len(suffix)]
         if w.endswith(suffix) and len(stem) >= 3:
@@ -184,9 +184,9 @@ def correct_typos(text: str, extra_words: frozenset[str] = frozenset()) -> tuple
             out.append(w)
             continue
         limit = 2 if len(core) >= 7 else 1
-        real = _is_a_word(core)  # a rarer real word ("por", "racking") may be a typo, but never of a side
-        if real and core not in _vocabulary():
-            out.append(w)  # an inflection of a real word: not a typo
+        real = core in _vocabulary()  # a rarer real word ("por") may be a typo, but never of a side
+        if not real and _is_inflection(core):
+            out.append(w)  # an inflection of a real word ("racking"): not a typo
             continue
         scored = sorted(
             (damerau(core, v), v)
@@ -236,8 +236,7 @@ def _negation_spans(clause: str) -> list[tuple[int, int, int]]:
         spans.append((m.start(), m.end(), reach))
     post = POSTPOSED_NEGATION.search(clause)
     if post:  # "clearance is not": negates what the clause said before it
-        spans.append((post.start(), post.start(), post.start()))
-        spans[-1] = (-1, 0, post.start())
+        spans.append((-1, 0, post.start()))
     return spans
 
 
@@ -283,8 +282,9 @@ def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Readin
             c.add("side", -sign if c.negated(m.start(), m.end()) else sign, m.start(), m.group(1))
             if c.place_sign is not None:
                 described = sign  # the side a clause described, for "that wall" in a later one
-        if c.place_sign is None and described and REFER_BACK.search(clause) and not SIDE.search(clause):
-            c.add("side", described, REFER_BACK.search(clause).start(), "that wall")
+        ref = REFER_BACK.search(clause) if c.place_sign is None and described else None
+        if ref and not SIDE.search(clause):
+            c.add("side", described, ref.start(), "that wall")
     return r
 
 
@@ -357,16 +357,6 @@ def _read_names(r: Reading, modes, c: _Clause) -> None:
         sign = -1.0 if c.negated(s, e) else 1.0
         r.named[i] = r.named.get(i, 0.0) + sign
         r.named_at.setdefault(i, offset + s)
-
-
-# "keep the desks on your left and stay close to them": the thing kept beside is also hugged
-CLOSE_TO_IT = re.compile(
-    r"\b(?:close|near|tight|hard|snug|against|along|next|beside|skim\w*|hug\w*|brush\w*)"
-    r"(?: up)?(?: against| to| along| by)? (?:them|it|those|these|that)\b"
-)
-CLOSE_NEXT = re.compile(  # "... really close", "... within arm's reach"
-    r" (?:really |very |real |nice and |good and )?(?:close|tight|near|snug)\b| within (?:an )?arms? (?:reach|length)"
-)
 
 
 def _read_relations(r: Reading, c: _Clause) -> None:
