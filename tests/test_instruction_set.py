@@ -59,20 +59,20 @@ def offline():
 
 
 def test_held_out_accuracy(offline):
-    """The held-out part, never tuned on: the lines that fit no mode answered none, and >= 96 % named right
-    (measured: 465/483 = 96.3 %; misses listed in README). The issue aims at 97 %: the project's own
-    held-out lines reach it (170/170), two blind writers' do not (295/313 = 94.2 %): the floor here is
-    what is measured, so that a change that loses lines fails. Per mode >= 85 %: speed idioms ("put the
-    hammer down", "hell for leather") are misses left as they are (aggressive 59/68)."""
+    """The held-out part, never tuned on: the lines that fit no mode answered none, and >= 97 % named right
+    (measured: 863/887 = 97.3 %; misses listed in README). The floor is what is measured, so that a change
+    that loses lines fails; blind writers' lines score 693/717 = 96.7 %, the project's own 170/170. Per mode
+    >= 90 %: speed idioms ("put the hammer down", "hell for leather") are misses left as they are
+    (aggressive 111/119)."""
     res = score(offline, HELDOUT)
-    assert res["accuracy"] >= 0.96, res["misses"]
+    assert res["accuracy"] >= 0.97, res["misses"]
     assert res["per_mode"]["none"]["accuracy"] >= 0.95, res["misses"]
-    assert all(v["accuracy"] >= 0.85 for v in res["per_mode"].values()), res["per_mode"]
+    assert all(v["accuracy"] >= 0.90 for v in res["per_mode"].values()), res["per_mode"]
 
 
 def test_learn_part_and_the_language_suite(offline):
     res = score(offline, LEARN)
-    assert res["accuracy"] >= 0.98, res["misses"]
+    assert res["accuracy"] >= 0.99, res["misses"]
     assert res["per_mode"]["none"]["accuracy"] == 1.0, res["misses"]
     for key, texts in LANGUAGE_INSTRUCTIONS.items():
         for text in texts:

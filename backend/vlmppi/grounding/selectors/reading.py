@@ -15,8 +15,9 @@ evidence for the right, "don't go near the walls" for clearance; a negated "avoi
 "no X no Y" negates each, and a negation ends at "just", "instead" or "and" + a new verb. A clause that
 only says where things are ("there's a sofa on the left", "kids are playing on the left") counts the place
 half: against it when it names an obstruction, for it when it speaks of space, and a later "that wall"
-means it. A question about the drone ("how fast can you go?") or a clause about its camera or battery
-asks for no route.
+(or "stay close to them") means it. A question about the drone ("how fast can you go?") or a clause about
+its camera or battery asks for no route. What a speaker takes back ("go fast... actually no, just land",
+"scratch that") counts for nothing: the final wish decides. An emoji ends a clause; "0.5 m" is one number.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 from .lexicon import (
+    AFTER_NAME,
     APPROVAL,
     ASPECTS,
     CANDIDATE_NOUN,
@@ -35,6 +37,7 @@ from .lexicon import (
     CLOSE_TO_IT,
     COLOUR_SYNONYMS,
     CONTRACTIONS,
+    CORRECTION,
     CUE_WORDS,
     DESCRIPTIVE,
     DRIFT,
@@ -55,14 +58,22 @@ from .lexicon import (
     NUMBER_WORDS,
     OBSTRUCTION,
     OFF_TOPIC,
+    OTHER_SIDE,
+    PAST,
+    PEOPLE,
     POSTPOSED_NEGATION,
     PURE_NEGATOR,
     QUESTION,
     REFER_BACK,
+    RESTART,
+    REWRITES,
+    SCRIPT_WORDS,
     SHORTHAND,
     SIDE,
     SIDE_BY_EAR,
+    SLANG,
     SPACE_WORDS,
+    SWITCHED_OFF,
 )
 
 
@@ -107,13 +118,18 @@ class Reading:
 
 
 def normalise(text: str) -> str:
-    t = text.lower().replace("\u2019", "'").replace("\u2018", "'")
+    t = text.lower().replace("\u2019", "'").replace("\u2018", "'").replace("\u0131", "i")  # Turkish dotless i
     for word, english in KANJI.items():
         t = t.replace(word, english)
+    for word, english in SCRIPT_WORDS.items():
+        t = re.sub(r"(?<!\w)" + word + r"(?!\w)", f" {english} ", t)
+    # an emoji or another pictograph ends what was said before it ("why always left 🙄 right side today")
+    t = "".join(" . " if unicodedata.category(ch) == "So" else ch for ch in t)
     t = "".join(ch for ch in unicodedata.normalize("NFKD", t) if not unicodedata.combining(ch))  # más -> mas
-    for pattern, repl in CONTRACTIONS:
+    for pattern, repl in CONTRACTIONS + REWRITES:
         t = re.sub(pattern, repl, t)
     t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)  # left-hand, high-fly
+    t = re.sub(r"\b(left|right)(side|hand|wall)\b", r"\1 \2", t)  # rightside, lefthand
     t = re.sub(r"[^a-z0-9#,;.!?:' ]+", " ", t)
     t = re.sub(r"\bno cap\b", " ", t)  # slang for "honestly", no negation
     t = re.sub(r"[a-z]+", lambda m: SHORTHAND.get(m.group(0), FOREIGN.get(m.group(0), m.group(0))), t)
@@ -174,13 +190,31 @@ def correct_typos(text: str, extra_words: frozenset[str] = frozenset()) -> tuple
     vocab = CUE_WORDS | extra_words
     common = _common_words()
     out, fixes = [], []
-    for w in text.split(" "):
+    words = text.split(" ")
+    for k in range(len(words) - 1):  # a word dictation split in two: "shore test" path is "shortest"
+        a, b = words[k], words[k + 1]
+        joined = a + b.rstrip(",;.!?:")
+        if (
+            a.isalpha()
+            and len(a) >= 3
+            and len(b) >= 3
+            and a not in vocab
+            and b.rstrip(",;.!?:") not in vocab
+            and len(joined) >= 7
+        ):
+            near = [
+                v for v in vocab if v[0] == joined[0] and abs(len(v) - len(joined)) <= 1 and damerau(joined, v) <= 1
+            ]
+            if len(near) == 1:
+                fixes.append((f"{a} {b}", near[0]))
+                words[k], words[k + 1] = "", b.replace(b.rstrip(",;.!?:"), near[0])
+    for w in (w for w in words if w):
         core = w.strip(",;.!?:")
         if core in HOMOPHONES:
             fixes.append((core, HOMOPHONES[core]))
             out.append(w.replace(core, HOMOPHONES[core]))
             continue
-        if len(core) < 3 or not core.isalpha() or core in vocab or core in common:
+        if len(core) < 3 or not core.isalpha() or core in vocab or core in common or core in SLANG:
             out.append(w)
             continue
         limit = 2 if len(core) >= 7 else 1
@@ -194,6 +228,8 @@ def correct_typos(text: str, extra_words: frozenset[str] = frozenset()) -> tuple
             if abs(len(v) - len(core)) <= limit and not (real and SIDE.fullmatch(v))
         )
         best = [v for dist, v in scored if dist <= limit and dist == scored[0][0]] if scored else []
+        if len(best) > 1 and all(v.startswith(min(best, key=len)) for v in best):
+            best = [min(best, key=len)]  # "carefull": careful or carefully, one word either way
         if len(best) == 1:
             fixes.append((core, best[0]))
             w = w.replace(core, best[0])
@@ -231,13 +267,30 @@ def _negation_spans(clause: str) -> list[tuple[int, int, int]]:
         # "no walls no detours": the next "no" starts its own list item; "do not want you to not be near":
         # a "not" after a "not" is nested in it and cancels it
         nested = m.group(0) in ("not", "never")
-        nxt = [n.start() for n in found[k + 1 :] if n.group(0) in PURE_NEGATOR and not (nested and n.group(0) == "not")]
+        nxt = [
+            n.start()
+            for n in found[k + 1 :]
+            if n.group(0) in PURE_NEGATOR
+            and not (nested and n.group(0) == "not" and not LIST_ITEM.search(clause[: n.start()]))
+        ]
+        # "not the left the right wall": a negated noun phrase ends where the next one starts
+        if m.group(0) in ("not", "no") and re.match(r" (?:the|a|an) ", clause[m.end() :]):
+            nxt += [d.start() for d in NEXT_PHRASE.finditer(clause, m.end() + 3)]
+        nxt += [v.start() for v in RESTART.finditer(clause, m.end()) if len(clause[m.end() : v.start()].split()) >= 2]
         reach = min([reach, *(x for x in nxt + stops if x > m.end())])
         spans.append((m.start(), m.end(), reach))
     post = POSTPOSED_NEGATION.search(clause)
     if post:  # "clearance is not": negates what the clause said before it
         spans.append((-1, 0, post.start()))
+    elif SWITCHED_OFF.match(clause):  # "caution off"
+        spans.append((-1, 0, clause.rindex(" off")))
     return spans
+
+
+LIST_ITEM = re.compile(r"\b(?:and|or)(?: do| did| will| should)?\s*$")  # "not X and do not Y": two items
+NEXT_PHRASE = re.compile(
+    r"(?<!\bof )(?<!\bto )(?<!\bon )(?<!\bin )(?<!\bat )(?<!\bor )(?<!\band )(?<!\bby )\b(?:the|a|an) "
+)
 
 
 def _negated(spans, start: int, end: int) -> bool:
@@ -251,13 +304,24 @@ def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Readin
     name_words = frozenset(w for m in modes for w in m.name.lower().split())
     t, fixes = correct_typos(normalise(text), object_words | name_words)
     clean = " ".join(FILLER.sub(" ", t).replace(",", " ").split()) or t
-    r = Reading(text=t, clean=clean, corrections=fixes, not_route=bool(NOT_ROUTE.search(t)))
-    described = 0.0
+    # "go fast... actually no, just land": what was taken back counts for nothing
+    taken_back = max((m.end() for m in CORRECTION.finditer(t)), default=0)
+    r = Reading(text=t, clean=clean, corrections=fixes, not_route=bool(NOT_ROUTE.search(t, taken_back)))
+    described = past_side = 0.0
     for offset, clause in _clauses(t):
+        if offset + len(clause) <= taken_back:
+            continue
         if QUESTION.search(clause) or OFF_TOPIC.search(clause):
             r.not_route = True  # a question, or the camera or battery: nothing in it asks for a route
             continue
+        if PAST.search(clause):  # "last time you hugged the right": what it did, no wish; "the other side" later
+            past_side = sum(1.0 if m.group(1) in LEFT_WORDS else -1.0 for m in SIDE.finditer(clause)) or past_side
+            continue
         c = _Clause(r, clause, offset)
+        before = past_side or sum(q.weight for q in r.cues if q.aspect == "side")
+        other = OTHER_SIDE.search(clause) if before and not SIDE.search(clause) else None
+        if other:
+            c.add("side", -1.0 if before > 0 else 1.0, other.start(), other.group(0), as_said=True)
         _read_names(r, modes, c)
         _read_relations(r, c)
         for m in DRIFT.finditer(clause):  # "stop drifting off the right wall": the right wall is wanted
@@ -285,6 +349,11 @@ def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Readin
         ref = REFER_BACK.search(clause) if c.place_sign is None and described else None
         if ref and not SIDE.search(clause):
             c.add("side", described, ref.start(), "that wall")
+    if taken_back:
+        r.cues = [q for q in r.cues if q.position >= taken_back]
+        r.relations = [q for q in r.relations if q.position >= taken_back]
+        for i in [i for i, at in r.named_at.items() if at < taken_back]:
+            del r.named[i], r.named_at[i]
     return r
 
 
@@ -293,6 +362,10 @@ class _Clause:
 
     def __init__(self, r: Reading, clause: str, offset: int):
         self.r, self.text, self.offset = r, clause, offset
+        # the clause and the one after it: "keep the cases on your left, close to them"
+        sep = CLAUSE.match(r.text, offset + len(clause))
+        nxt = CLAUSE.search(r.text, sep.end()) if sep else None
+        self.with_next = r.text[offset : nxt.start() if nxt else len(r.text)]
         self.spans = _negation_spans(clause)
         self.taken = [False] * (len(clause) + 1)
         # a clause that says where things are: its place words count half, and against the place unless
@@ -303,6 +376,8 @@ class _Clause:
         elif DESCRIPTIVE.search(clause) and not IMPERATIVE.search(clause):  # "kids are playing on the left"
             approve = SPACE_WORDS.search(clause) or APPROVAL.search(clause)
             self.place_sign = 0.5 if approve else -0.5 if OBSTRUCTION.search(clause) else 0.0
+        elif PEOPLE.search(clause) and not IMPERATIVE.search(clause):  # "crowd by the machines on the right"
+            self.place_sign = -0.5
         self.heading = bool(HEADING.search(clause))  # "turn left ninety degrees": a heading, not a side
 
     def add(self, aspect: str, weight: float, start: int, matched: str, as_said: bool = False) -> None:
@@ -332,7 +407,15 @@ def _read_names(r: Reading, modes, c: _Clause) -> None:
         pattern = r"\b" + r" ?".join(words).replace("center", "cent(?:er|re)") + r"\b"
         if len(words) == 1:  # a one-word name is an ordinary word too ("shortest flight time"): it names the
             # mode only before a noun for an option, or alone
-            pattern = r"(?:^ *(?:the |use |take |go |fly |be )?)" + pattern + r"(?= " + CANDIDATE_NOUN + r"\b| *$)|"
+            pattern = (
+                r"(?:^ *(?:the |use |take |go |fly |be )?)"
+                + pattern
+                + r"(?= "
+                + CANDIDATE_NOUN
+                + r"\b|"
+                + AFTER_NAME
+                + ")|"
+            )
             pattern += r"\b" + words[0] + r"(?= " + CANDIDATE_NOUN + r"\b)"
         found += [(x.start(), x.end(), index) for x in re.finditer(pattern, clause)]
         # a synonym that is another mode's own colour word names that mode only (a plug-in's "orange")
@@ -342,7 +425,7 @@ def _read_names(r: Reading, modes, c: _Clause) -> None:
             colour = (
                 r"\b" + syn + r"\b(?= " + CANDIDATE_NOUN + r"\b)|(?:^ *|\b(?:the|take|use|pick|choose|fly|go|follow) )"
             )
-            colour += syn + r"(?= *$)"
+            colour += syn + r"(?=" + AFTER_NAME + ")"
             found += [(x.start(), x.end(), index) for x in re.finditer(colour, clause)]
     for x in INDEX.finditer(clause):
         i = NUMBER_WORDS.get(x.group(1), None)
@@ -354,9 +437,12 @@ def _read_names(r: Reading, modes, c: _Clause) -> None:
     for s, e, i in sorted(found, key=lambda f: (f[0], -(f[1] - f[0]))):
         if not c.claim(s, e):
             continue
-        sign = -1.0 if c.negated(s, e) else 1.0
+        sign = -1.0 if c.negated(s, e) else 2.0 if WISH.search(clause) else 1.0  # "I'd rather the cyan one"
         r.named[i] = r.named.get(i, 0.0) + sign
         r.named_at.setdefault(i, offset + s)
+
+
+WISH = re.compile(r"\b(?:rather|prefer|want|would like|take|choose|pick|go with|use|let us)\b")
 
 
 def _read_relations(r: Reading, c: _Clause) -> None:
@@ -370,7 +456,7 @@ def _read_relations(r: Reading, c: _Clause) -> None:
             words = thing.split(" ")
             if len(words) == 2 and words[-1] in NOT_A_THING and words[0] not in NOT_A_THING:
                 thing, words = words[0], words[:1]  # "over the bookcases to the room": the bookcases
-            if words[0] in NOT_A_THING or words[-1] in NOT_A_THING or words[-1] in CUE_WORDS:
+            if words[0] in NOT_A_THING or words[-1] in NOT_A_THING or {words[0], words[-1]} & CUE_WORDS:
                 continue
             if not c.claim(m.start(), m.end()):
                 continue
@@ -391,7 +477,9 @@ def _read_relations(r: Reading, c: _Clause) -> None:
             elif kind == "keep_on":  # keep X on your left: the drone passes right of X; "close" on your
                 named = 1.0 if m.group(3) == "left" else -1.0  # left: it hugs that side, X beside it
                 close = bool(
-                    m.group(2).strip() or CLOSE_TO_IT.search(clause, m.end()) or CLOSE_NEXT.match(clause, m.end())
+                    m.group(2).strip()
+                    or CLOSE_TO_IT.search(c.with_next, m.end())
+                    or CLOSE_NEXT.match(c.with_next, m.end())
                 )
                 add("side", sgn * (named if close else -named), m.start(), text)
                 if close:
