@@ -63,6 +63,32 @@ def test_serve_mavlink_arm_takeoff_mission_and_a_guarded_emergency_stop():
     assert ("arm", True) in cmds and ("takeoff", True) in cmds and ("emergency_stop", True) in cmds
 
 
+def test_serve_mavlink_land_above_the_table_moves_to_free_floor_first():
+    """Land pressed while the drone hovers above the dining table: the autopilot's LAND would come down on it;
+    the console first moves the drone to the nearest free floor the map shows (the event list says so),
+    then LAND disarms it there, with no contact."""
+    with SimVehicle() as sv:
+        args = ("--vehicle", "mavlink", "--connect", sv.connect, "--goal", "5.3,0.3,1.3", "--viser-port", "0")
+        with ConsoleServer(*args, env=RELAXED) as server:
+            post = lambda path, body=None: httpx.post(server.url + path, json=body, timeout=30)  # noqa: E731
+            assert post("/api/vehicle/arm").status_code == 200
+            server.wait_for(lambda s: s["vehicle"]["armed"], 10, "armed")
+            assert post("/api/vehicle/takeoff", {"confirm": True}).status_code == 200
+            sv.wait_for(lambda s: s["position"][2] > 0.85, 60, "the climb")
+            assert post("/api/mode", {"mode": "shortest"}).status_code == 200
+            assert post("/api/mission/start", {}).status_code == 200
+            server.wait_for(lambda s: s["flight_state"] == "goal", 120, "the goal above the table")
+            r = post("/api/mission/land")
+            assert r.status_code == 200, r.text
+            s = sv.wait_for(lambda s: not s["armed"], 90, "the landing beside the table")
+            x, y, z = s["position"]
+            assert s["crashes"] == [] and z < 0.05, s
+            assert not (4.6 <= x <= 6.0 and -0.25 <= y <= 0.85), s  # not on the table top (footprint + radius)
+            events = httpx.get(server.url + "/api/events", timeout=10).json()
+            texts = [e["text"] for e in (events["events"] if isinstance(events, dict) else events)]
+            assert any("to free floor before landing" in t for t in texts), texts
+
+
 def test_the_sim_console_refuses_what_only_a_real_vehicle_does():
     with ConsoleServer("--time-scale", "1", env=THREAD_ENV) as server:
         for path, body in (("/api/vehicle/arm", None), ("/api/vehicle/takeoff", {"confirm": True})):

@@ -59,15 +59,15 @@ def offline():
 
 
 def test_held_out_accuracy(offline):
-    """The held-out part, never tuned on: the lines that fit no mode answered none, and >= 97 % named right
-    (measured: 863/887 = 97.3 %; misses listed in README). The floor is what is measured, so that a change
-    that loses lines fails; blind writers' lines score 693/717 = 96.7 %, the project's own 170/170. Per mode
-    >= 90 %: speed idioms ("put the hammer down", "hell for leather") are misses left as they are
-    (aggressive 111/119)."""
+    """The held-out part, never tuned on: every line that fits no mode answered none, and >= 98 % named right
+    (measured: 870/887 = 98.1 %; misses listed in README). The floor is what is measured, so that a change
+    that loses lines fails; blind writers' lines score 700/717 = 97.6 %, the project's own 170/170. Per mode
+    >= 95 %: technical words ("geodesic", "medial axis") and a few speed idioms are misses left as they are
+    (safe_center 135/141)."""
     res = score(offline, HELDOUT)
-    assert res["accuracy"] >= 0.97, res["misses"]
-    assert res["per_mode"]["none"]["accuracy"] >= 0.95, res["misses"]
-    assert all(v["accuracy"] >= 0.90 for v in res["per_mode"].values()), res["per_mode"]
+    assert res["accuracy"] >= 0.98, res["misses"]
+    assert res["per_mode"]["none"]["accuracy"] == 1.0, res["misses"]
+    assert all(v["accuracy"] >= 0.95 for v in res["per_mode"].values()), res["per_mode"]
 
 
 def test_learn_part_and_the_language_suite(offline):

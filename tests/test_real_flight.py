@@ -180,6 +180,23 @@ def test_an_ardupilot_vehicle_guided_takeoff_the_mission_and_land_without_odomet
     assert "GUIDED" in modes and "OFFBOARD" not in modes
 
 
+def test_the_landing_at_a_goal_above_the_table_moves_to_free_floor_first(cloud):
+    """An autopilot's LAND comes straight down: at a goal above the dining table that is onto the table. vlmppi
+    first moves the drone at its altitude to the nearest free floor the map shows, then hands it to LAND: it
+    disarms on the floor beside the table, with no contact."""
+    with SimVehicle() as sv:
+        fly = Fly(sv, cloud, "--goal", "5.3,0.3,1.3", "--takeoff", "--mode", "shortest", env=RELAXED, camera=False)
+        rc, res = fly.wait()
+        assert rc == 0, fly.stderr()
+        assert res["reached_goal"] and not res["collided"] and res["outcome"] == "goal", res
+        assert "to free floor before landing" in fly.stderr(), fly.stderr()
+        s = sv.wait_for(lambda s: not s["armed"], 60, "the landing beside the table")
+        x, y, z = s["position"]
+        assert s["crashes"] == [] and z < 0.05, s
+        table = 4.7 - 0.1 <= x <= 5.9 + 0.1 and -0.15 - 0.1 <= y <= 0.75 + 0.1  # the top's footprint and radius
+        assert not table, s
+
+
 def test_vlmppi_killed_mid_flight_ardupilot_stops_and_hovers_in_guided(cloud):
     """SIGKILL of the companion under ArduCopter: setpoints stop and GUIDED stops and holds after GUID_TIMEOUT,
     still in GUIDED, as ArduCopter does (it has no companion-loss failsafe; its GCS failsafe watches the GCS's

@@ -1,5 +1,6 @@
 """A headless flight of a real vehicle (`vlmppi fly --vehicle mavlink ...`): connect, optionally arm and take off
-to the goal's altitude, fly the mission from where the drone is, then hand it to the autopilot's land.
+to the goal's altitude, fly the mission from where the drone is, then hand it to the autopilot's land over free
+floor (``land_safely``: above a table it first moves to the nearest free spot, as the sim's Land does).
 
 The mission loop is the sim's: the vehicle's clock is its odometry's, and ``advance`` waits in wall time.
 """
@@ -10,8 +11,11 @@ import logging
 import sys
 import time
 
+import numpy as np
+
 from ..config import Settings
 from ..vehicle.base import VehicleError
+from ..world.landing import plan_landing
 from ..world.scene import Scene, SceneError
 from .flight import Flight, check_mission, fly_language, fly_mode, world_for
 from .vehicles import geofence_for, make_camera, make_vehicle, with_start
@@ -80,7 +84,7 @@ def fly_real(
         say(f"the flight ended: {outcome}")
         if land and outcome not in ("emergency_stop", "link_lost", "odometry_lost"):
             try:
-                vehicle.land()
+                land_safely(vehicle, esdf, settings)
                 say("the autopilot lands the drone")
             except VehicleError as e:
                 say(f"landing refused: {e}; the drone is the pilot's now")
@@ -100,6 +104,38 @@ def fly_real(
             camera.close()
         if vehicle is not None:
             vehicle.close()
+
+
+def land_safely(vehicle, esdf, settings: Settings, speed_mps: float = 0.5, timeout_s: float = 30.0, note=say) -> float:
+    """The autopilot's LAND over free floor. An autopilot lands straight down where it is; above a table or boxes
+    that is onto them, so the drone first moves at its altitude to the nearest free spot the map shows
+    (world/landing.py, the same plan as the sim's Land), with our velocity setpoints at <= speed_mps, and LAND
+    starts there. With no free floor within reach it is refused (VehicleError): the drone is left hovering.
+    Returns how far it moved."""
+    st = vehicle.state()
+    plan = plan_landing(esdf, st.p, settings.vehicle.radius_m, rest_height_m=0.0)
+    if not plan.ok:
+        raise VehicleError(f"no landing here: {plan.reason}")
+    if plan.moved_m > 0:
+        spot = plan.waypoints[-2]
+        note(f"moving {plan.moved_m:.1f} m to free floor before landing (the floor below is not free)")
+        deadline = time.monotonic() + timeout_s
+        while True:
+            st = vehicle.state()
+            d = spot - st.p
+            if np.linalg.norm(d) < 0.1 and np.linalg.norm(st.v) < 0.15:
+                break
+            if time.monotonic() > deadline:
+                vehicle.command(np.zeros(3), 0.0)
+                raise VehicleError(f"did not reach the free spot ({spot[0]:.2f}, {spot[1]:.2f}) in {timeout_s:.0f} s")
+            dist = float(np.linalg.norm(d))
+            v = d / max(dist, 1e-9) * min(speed_mps, 1.5 * dist)  # straight at it, slowing in its last 0.3 m
+            c, s_ = np.cos(st.yaw), np.sin(st.yaw)
+            vehicle.command(np.array([c * v[0] + s_ * v[1], -s_ * v[0] + c * v[1], v[2]]), 0.0)  # heading frame
+            vehicle.advance(0.05)
+        vehicle.command(np.zeros(3), 0.0)
+    vehicle.land()
+    return plan.moved_m
 
 
 def _wait_climb(vehicle, z_m: float, timeout_s: float) -> None:

@@ -97,6 +97,7 @@ class MissionService(FrameSource):
         self._early_commands: list[tuple] = []  # commands before the first start, for the record
         self.events = EventLog()  # the console's event list: every source writes here
         self._watch = TelemetryWatch(self.events)
+        self._landing: threading.Thread | None = None  # a real vehicle moving to free floor before LAND
         self.modes_rev = 0  # a mode's menu entry or parameters changed: the page reloads /api/modes
         self._summary = None  # the mission that ended (MissionSummary), until the next start or reset
         # the parameters the console started with: what Reset restores
@@ -471,6 +472,8 @@ class MissionService(FrameSource):
         def fn(new):
             if self.active:
                 raise CommandError("a mission is already flying: hold, land or reset it first")
+            if self._landing is not None and self._landing.is_alive():
+                raise CommandError("the drone is moving to free floor to land: wait for the landing")
             if self.real:
                 self._start_real(new or self.scene)
             elif new is not None:
@@ -587,14 +590,8 @@ class MissionService(FrameSource):
 
     def land(self) -> str:
         def fn():
-            if self.real:  # the autopilot's land, flown or not: the mission (if any) ends with it
-                try:
-                    self._real_vehicle.land()
-                except VehicleError as e:
-                    raise CommandError(str(e)) from None
-                if self.active:
-                    self.loop.outcome = "landed"
-                return "landing"
+            if self.real:  # the autopilot's land over free floor, flown or not: the mission (if any) ends with it
+                return self._land_real()
             self._require_flying()
             refused = self.loop.land(self.loop.vehicle.state())
             if refused:
@@ -602,6 +599,50 @@ class MissionService(FrameSource):
             return self.loop.flight_state
 
         return self._recorded("land", {}, fn)
+
+    def _land_real(self) -> str:
+        """The autopilot's LAND, where the map shows free floor below; above a table or boxes the drone first
+        moves at its altitude to the nearest free spot (real_flight.land_safely, on its own thread: the loop
+        goes on publishing); with none within reach it is refused and the drone holds."""
+        from ..world.landing import plan_landing
+        from .real_flight import land_safely
+
+        if self._landing is not None and self._landing.is_alive():
+            return "landing"
+        v = self._real_vehicle
+        plan = plan_landing(self.loop.esdf, v.state().p, self.settings.vehicle.radius_m, rest_height_m=0.0)
+        if not plan.ok:
+            if self.active:
+                self.loop.hold(v.state(), f"land refused: {plan.reason}", kind="operator")
+            raise CommandError(f"land refused: {plan.reason}; the drone holds")
+        if self.active:
+            self.loop.outcome = "landed"  # the loop stops commanding: the landing is the autopilot's (and ours)
+        if plan.moved_m <= 0:
+            try:
+                v.land()
+            except VehicleError as e:
+                raise CommandError(str(e)) from None
+            return "landing"
+
+        def move_then_land():
+            try:
+                land_safely(v, self.loop.esdf, self.settings, note=lambda text: self.events_note("land", text))
+            except Exception as e:  # the move failed (link, timeout): the autopilot's own land, where it is
+                log.warning("moving to free floor failed (%s): the autopilot lands where the drone is", e)
+                self.events_note("land", f"moving to free floor failed ({e}): the autopilot lands here", "warning")
+                try:
+                    v.land()
+                except Exception:
+                    log.exception("the autopilot's land failed")
+
+        self._landing = threading.Thread(target=move_then_land, name="land-safely", daemon=True)
+        self._landing.start()
+        return "landing"
+
+    def events_note(self, kind: str, text: str, level: str = "info") -> None:
+        """A safety action of the vehicle outside a mission's loop, in the event list (and the log)."""
+        log.info("%s: %s", kind, text)
+        self.events.emit(None, "safety", kind, text, level)
 
     def reset(self) -> str:
         who = operator_client.get()

@@ -27,7 +27,7 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
     (r"\bquick (?:question|one|check|note|word|update|thing)\b", (), None),
     # directness
     (
-        r"(?:short(?:est)?|quickest|fastest|most direct|direct|straight(?:est)?) (?:route|path|way|line)"
+        r"(?:short(?:est)?|quickest|most direct|direct|straight(?:est)?) (?:route|path|way|line)"
         r"|(?:short(?:est)?|direct|straight) one\b"
         # "the way most short", "el camino mas corto": a comparative spelt out (non-native English, Romance order)
         r"|(?:(?:way|route|path) )?(?:mas|mais|plus|piu|most|more) short(?:est)?\b",
@@ -66,6 +66,7 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
         None,
     ),
     # speed
+    (r"\bfastest (?:route|path|way|line)\b", (("speed", 1.0), ("directness", 0.3)), None),  # time, not length
     (
         r"(?:shortest|least|minimum|minimal|min) (?:flight |travel )?time|time optimal|\bacceleration\b"
         r"|push (?:the |your )?(?:\w+ )?limits?"
@@ -106,6 +107,8 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
         r"|(?:fly|go|push|run|drive) (?:it )?hard\b|\bsooner\b|\btick tock\b"
         r"|\bshave (?:some |a few |a couple of )?(?:seconds|time|minutes) off\b"
         r"|(?:could|can) (?:it|you|this thing) (?:possibly |even )?(?:go|fly|be|move) any slower"
+        r"|hell for leather|bat out of hell|give it (?:some )?welly|put (?:your|the) foot down|get a wriggle on"
+        r"|burn(?:ing)? rubber|\bin (?:a few |mere )?seconds\b|save (?:some )?time"
         r"|(?:in|within) (?:under|less than) (?:\w+ )?(?:seconds?|secs?|minutes?)\b",
         (("speed", 1.0),),
         None,
@@ -167,7 +170,14 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
         (("clearance", 1.0),),
         None,
     ),
-    (r"\bgentl[ey]\b|\bnervous\b", (("clearance", 0.5), ("speed", -0.5)), None),
+    (r"\bgentl[ey]\b|\bnervous\b|\bsteady\b", (("clearance", 0.5), ("speed", -0.5)), None),
+    (r"\bwins? the race\b", (), None),  # "slow and steady wins the race": no race
+    (
+        r"\b(?:keep|stay|get) (?:well |right )?off (?:the |all |any |of )?(?:walls?|furniture|obstacles|everything|it"
+        r"|them|things|stuff)\b|\bin the clear\b|\beggshells\b",
+        (("clearance", 1.0),),
+        None,
+    ),
     (
         r"\bgingerly\b|\bdelicately\b|\bprudent(?:ly)?\b|\bwar(?:y|ily)\b|\bconservative(?:ly)?\b"
         r"|\btake it easy\b|\beasy does it\b|\btiptoe\b|\bcushion\b|\bbuffer\b|steer clear|like glass"
@@ -272,6 +282,7 @@ NOT_A_SIDE = re.compile(
 )
 NEGATOR = re.compile(
     r"\b(?:not|no|never|without|nothing|neither|nor|avoid(?:ing)?|stop|quit|forget(?: about)?|except|instead of"
+    r"|(?:stay|keep|get) out of"
     r"|rather than|other than|stay off|keep off|get off|away from)\b"
 )
 NEGATION_SPAN = 8  # words after a negator it reaches, within its clause
@@ -350,13 +361,24 @@ SPACE_WORDS = re.compile(r"\b(?:space|open|free|clear|room|empty|wider)\b")
 NOT_ROUTE = re.compile(
     r"\b(?:land(?:ing)?|touch ?down|(?:set|put) (?:it |her )?down|hover(?:ing)?|hold (?:your |the )?position"
     r"|hold still|stay (?:here|put|still)|stop"
-    r"|wait|return|go back|come back|turn around|spin|rotate|yaw|take off|degrees"
+    r"|wait|return|go back|come back|turn around|spin|rotate|yaw|take off|degrees|park (?:it|here|there)"
+    r"|knock it on the head|(?:do not|never) (?:go|move|fly) anywhere|stay where you are|not yet|hold on|hang on"
+    r"|(?:do not|not) (?:\w+ ){1,3}yet"
+    # mission administration
+    r"|print|list (?:all |the )?(?:waypoints|logs|params|parameters|missions?|files)|upload|download|reboot"
+    r"|restart|calibrat\w*|settings|save (?:the |a |my |this )?(?:log|logs|map|mission|file|data|recording|waypoints?)"
+    r"|go get|go and get|get me"
     # manoeuvres and errands that are no route to the goal
     r"|orbit(?:ing)?|circl(?:e|ing)|loops?|spiral|flip|barrel roll|backwards?|sideways|upside down|zig ?zag|dance"
     r"|bring|fetch|deliver|pick up|grab|carry|drop off|send me|show me|scan(?:ning)?|count(?:ing)?|search(?:ing)?"
     r"|look (?:for|at|around)|find|inspect|check|film|record(?:ing)?(?! time)"  # (the drone's devices: OFF_TOPIC)
     r"|follow(?:ing)? (?:me|us|him|her|(?:the|that|this|my|a|your) (?!(?:\w+ )?(?:walls?|edges?|sides?|left"
     r"|right|lines?|path|route|track|perimeter|boundary|contour|curve|trajectory|one|option)\b)\w+))\b"
+)
+# praise alone asks for nothing ("nice flying!", "good job")
+PRAISE = re.compile(
+    r"^ *(?:(?:very|really|so|that was|that is) )?(?:nice|good|great|well done|awesome|cool|perfect|excellent"
+    r"|brilliant|lovely|amazing|sweet|smooth)(?: (?:job|work|flying|flight|one|stuff|landing|going|drone))?[ !.]*$"
 )
 # a clause that asks about something (how high can you fly, is the left propeller ok, how far is the goal)
 # rather than asking for a route; "how about", "could you", "is it possible to" are requests, not questions
@@ -370,6 +392,7 @@ QUESTION = re.compile(
 # a clause about the drone's devices or the camera, not the route ("zoom the camera in on the shelf")
 OFF_TOPIC = re.compile(
     r"\b(?:camera|photo(?:graph)?s?|pictures?|pics?|snapshot|selfie|video|propellers?|motors?|music|temperature"
+    r"|app|software|website|interface|wifi|signal"
     r"|zoom (?:in|out)|sd card|memory card)\b"
     # the lights as a device ("turn the lights on"); ceiling lights are things in the room, light blue a colour
     r"|(?<!ceiling )(?<!hanging )(?<!overhead )(?<!strip )\blights\b|\b(?:the|your|its) light\b(?! blue)"
@@ -459,7 +482,8 @@ REWRITES = [
 CONTRACTIONS = [
     (r"\bwon't\b", "will not"), (r"\bcan't\b", "cannot"), (r"\bcannot\b", "can not"), (r"n't\b", " not"),
     (r"'re\b", " are"), (r"'ll\b", " will"), (r"'d\b", " would"), (r"'ve\b", " have"), (r"\blet's\b", "let us"),
-    (r"\b(there|it|that|what|here|time)'s\b", r"\1 is"), (r"'m\b", " am"), (r"'s\b", ""),
+    (r"\b(there|it|that|what|here|time|left|right|port|starboard|middle|center|centre)'s\b", r"\1 is"),
+    (r"'m\b", " am"), (r"'s\b", ""),
     # typed without the apostrophe
     (r"\b(do|does|did|is|are|was|were|should|would|could|have|has)nt\b", r"\1 not"), (r"\bcant\b", "can not"),
     (r"\bwont\b", "will not"),

@@ -54,6 +54,8 @@ NONE_PHRASES = (
     "what time is it",
     "tell me something",
     "hello, how are you",
+    "good job, well done",
+    "I do not like this at all",
     "play some music",
     "open the door",
     "where is my phone",

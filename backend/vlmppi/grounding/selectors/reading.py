@@ -62,6 +62,7 @@ from .lexicon import (
     PAST,
     PEOPLE,
     POSTPOSED_NEGATION,
+    PRAISE,
     PURE_NEGATOR,
     QUESTION,
     REFER_BACK,
@@ -306,7 +307,9 @@ def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Readin
     clean = " ".join(FILLER.sub(" ", t).replace(",", " ").split()) or t
     # "go fast... actually no, just land": what was taken back counts for nothing
     taken_back = max((m.end() for m in CORRECTION.finditer(t)), default=0)
-    r = Reading(text=t, clean=clean, corrections=fixes, not_route=bool(NOT_ROUTE.search(t, taken_back)))
+    r = Reading(
+        text=t, clean=clean, corrections=fixes, not_route=bool(NOT_ROUTE.search(t, taken_back) or PRAISE.match(t))
+    )
     described = past_side = 0.0
     for offset, clause in _clauses(t):
         if offset + len(clause) <= taken_back:
