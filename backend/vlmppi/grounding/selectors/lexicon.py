@@ -291,9 +291,9 @@ POSTPOSED_NEGATION = re.compile(
     r"\b(?:is|are) not(?: (?:important|needed|necessary|a priority|required|the point))?\s*$"
     r"|\b(?:does|do) not matter\s*$|\bis (?:irrelevant|secondary|unimportant)\s*$|\bcan wait\s*$"
 )
-# clause breaks; "0.5 m" is one number and the "so" of "so careful" an intensifier, no break
 # "caution off": a short clause that turns a thing off negates it ("head off" after more words does not)
 SWITCHED_OFF = re.compile(r"^ *\w+(?: \w+)? off\s*$")
+# clause breaks; "0.5 m" is one number and the "so" of "so careful" an intensifier, no break
 CLAUSE = re.compile(
     r"(?:[,;!?:]|\.(?!\d))+|\b(?:but|then|because|since|although|though|while|also)\b"
     r"|\bso\b(?! (?:very |really )?(?:careful|cautious|slow|fast|quick|high|low|close|near|far|safe|timid|nervous"
