@@ -16,7 +16,7 @@ from mcap.reader import make_reader
 from conftest import ROOT
 from fake_vlm import FakeVlm
 from vlmppi.config import Settings
-from vlmppi.modes import MODES
+from vlmppi.modes import BY_KEY, MODES
 from vlmppi.runtime.records import decoder_factories, list_runs, read_record
 from vlmppi.world import load_scene
 
@@ -307,3 +307,36 @@ def test_replay_service_timeline(recorded):
 def test_replay_bad_input(args, needle):
     r = cli(*args, "--port", "0", "--viser-port", "0", timeout=60)
     assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_a_replay_shows_the_parameters_the_flight_flew_with(tmp_path):
+    """The record keeps each mode's parameters at the start (metadata) and every accepted live change
+    (/operator/command): a replay's /api/modes shows those at the replayed time, not today's config."""
+    from vlmppi.runtime.replay import ReplayService
+    from vlmppi.runtime.service import MissionService
+
+    s = Settings()
+    s.record.dir = tmp_path
+    s.modes.high_fly.z_ref_m = 1.9  # not the default: the record must say 1.9
+    service = MissionService(s, scene="apartment", selector="offline", time_scale=0)
+    service.start_thread()
+    try:
+        service.lock_mode(MODES.index(BY_KEY["left_hug"]))
+        service.start_mission()
+        deadline = time.monotonic() + 60
+        while service.loop.vehicle.state().t < 2.0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        service.patch_mode("left_hug", None, {"delta_ref_m": 0.7})
+        t_patch, path = service.loop.vehicle.state().t, service.record_path
+        while service.active and time.monotonic() < deadline:
+            time.sleep(0.1)
+    finally:
+        service.stop()
+    default = Settings()
+    rs = ReplayService(default, path)
+    i_high, i_left = MODES.index(BY_KEY["high_fly"]), MODES.index(BY_KEY["left_hug"])
+    assert rs.mode_info(i_high).params["z_ref_m"] == 1.9 != default.modes.high_fly.z_ref_m
+    rs.replay_control("seek", t=max(0.0, t_patch - 1.0))
+    assert rs.mode_info(i_left).params["delta_ref_m"] == default.modes.left_hug.delta_ref_m != 0.7
+    rs.replay_control("seek", t=min(rs.duration_s, t_patch + 1.0))
+    assert rs.mode_info(i_left).params["delta_ref_m"] == 0.7

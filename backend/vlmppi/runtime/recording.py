@@ -124,7 +124,16 @@ class NullRecorder:
 
 
 class FlightRecorder:
-    def __init__(self, path: Path, scene, camera_cfg: dict, meta: dict, flush_s: float = 1.0, jpeg_quality: int = 80):
+    def __init__(
+        self,
+        path: Path,
+        scene,
+        camera_cfg: dict,
+        meta: dict,
+        flush_s: float = 1.0,
+        jpeg_quality: int = 80,
+        mode_params: dict | None = None,
+    ):
         import foxglove
         from foxglove import channels as fc
         from foxglove.mcap import MCAPCompression, MCAPWriteOptions
@@ -174,6 +183,8 @@ class FlightRecorder:
         self._writer.write_metadata(
             "vlmppi.flight", {k: str(v) for k, v in {**meta, "version": __version__, "t0_ns": self._t0_ns}.items()}
         )
+        if mode_params:  # each mode's guide parameters at the start (live changes: /operator/command patch_mode)
+            self._writer.write_metadata("vlmppi.modes", {k: json.dumps(v) for k, v in mode_params.items()})
         self._write_scene(scene, camera_cfg)
         self._flush_s = float(flush_s)
         self._stop = threading.Event()
@@ -515,6 +526,7 @@ def open_recorder(settings, scene, kind: str, meta: dict | None = None, path: Pa
             },
             flush_s=rc.flush_s,
             jpeg_quality=rc.jpeg_quality,
+            mode_params={m.key: settings.modes.params(m.key).model_dump(mode="json") for m in MODES},
         )
     except Exception as e:
         where = path or rc.dir

@@ -8,6 +8,7 @@ on a timeline that plays, pauses and seeks. Every control command is refused wit
 from __future__ import annotations
 
 import bisect
+import json
 import threading
 import time
 from pathlib import Path
@@ -99,6 +100,7 @@ class ReplayService(FrameSource):
         frames = rec.messages.get("/fpv/image") or rec.messages.get("/selector/image") or []
         self.frames = _Timeline([(t, bytes(m.data)) for t, m in frames])
         self.queries = [m for _, m in rec.messages.get("/selector/query", [])]
+        self.commands = [(m["t"], m) for _, m in rec.messages.get("/operator/command", [])]
         self.answers = {round(m["t_query"], 4): m for _, m in rec.messages.get("/selector/answer", [])}
         t0 = info.get("t0_ns", 0) / 1e9
         self.log = [  # the record's /log as the event list, shown up to the replay's time
@@ -276,8 +278,26 @@ class ReplayService(FrameSource):
         return self.positions[: self.tel.index(self._t) + 1][-2000:]
 
     def mode_info(self, index: int) -> ModeInfo:
-        plan = self.plans.at(self._t)  # on the menu as recorded; the parameters are today's config
-        return mode_out(self.settings, index, plan["enabled"][index] if plan else True)
+        plan = self.plans.at(self._t)  # on the menu as recorded, with the parameters it flew with at this time
+        return mode_out(self.settings, index, plan["enabled"][index] if plan else True, self._params_at(index))
+
+    def _params_at(self, index: int):
+        """The mode's parameters as recorded (at the start, then each accepted live change up to now); None
+        (today's config) for a record that has none or whose values this version no longer takes."""
+        key = MODES[index].key
+        start = self.record.metadata.get("vlmppi.modes", {}).get(key)
+        if start is None:
+            return None
+        values = json.loads(start)
+        for t, c in self.commands:
+            if t > self._t:
+                break
+            if c["command"] == "patch_mode" and c["ok"] and c["args"].get("mode") == key and c["args"].get("params"):
+                values.update(c["args"]["params"])
+        try:
+            return type(self.settings.modes.params(key)).model_validate(values)
+        except ValueError:
+            return None
 
     # --- control: refused ----------------------------------------------------------------------------
 

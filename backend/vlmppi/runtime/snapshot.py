@@ -11,10 +11,11 @@ from ..messages import Candidate, Decision, FlightTelemetry, ModeInfo, SelectorS
 from ..modes import MODES
 
 
-def mode_out(settings, index: int, enabled: bool) -> ModeInfo:
-    """One entry of /api/modes: the catalog's fields, whether it is on the menu, its guide parameters."""
+def mode_out(settings, index: int, enabled: bool, params=None) -> ModeInfo:
+    """One entry of /api/modes: the catalog's fields, whether it is on the menu, its guide parameters (the
+    settings', or ``params``: a replay shows the recorded ones)."""
     m = MODES[index]
-    params = settings.modes.params(m.key)
+    params = settings.modes.params(m.key) if params is None else params
     return ModeInfo(
         index=m.index,
         key=m.key,
