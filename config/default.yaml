@@ -296,6 +296,8 @@ record:
   flush_s: 1.0
   # query overlays encoded for the record
   jpeg_quality: 80
+  # a flight's FPV frames stop being recorded past this many MB (~0.25 MB/s while watched; telemetry, plans and queries go on); 0: none
+  fpv_max_mb: 500.0
 safety:
   # odometry older than this: hold
   odometry_max_age_s: 0.3

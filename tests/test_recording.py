@@ -340,3 +340,25 @@ def test_a_replay_shows_the_parameters_the_flight_flew_with(tmp_path):
     assert rs.mode_info(i_left).params["delta_ref_m"] == default.modes.left_hug.delta_ref_m != 0.7
     rs.replay_control("seek", t=min(rs.duration_s, t_patch + 1.0))
     assert rs.mode_info(i_left).params["delta_ref_m"] == 0.7
+
+
+def test_fpv_frames_stop_at_the_records_cap_and_the_rest_goes_on(tmp_path):
+    """A console watched for hours writes ~0.25 MB/s of FPV frames: past record.fpv_max_mb they stop (one
+    warning in /log), while telemetry keeps being written and the file stays whole."""
+    from vlmppi.runtime.recording import open_recorder
+
+    s = Settings()
+    s.record.dir = tmp_path
+    s.record.fpv_max_mb = 0.05  # 50 kB: five 10 kB frames
+    scene = load_scene("apartment", s.world.scenes_dir)
+    rec = open_recorder(s, scene, "test")
+    frame = bytes(10_000)
+    for k in range(12):
+        rec.fpv(0.1 * k, frame)
+        rec.event(0.1 * k + 0.05, f"tick {k}")
+    rec.close({"outcome": "goal"}, t=1.3)
+    got = read_record(rec.path)
+    assert got.complete and len(got.messages["/fpv/image"]) == 5
+    logs = [m.message for _, m in got.messages["/log"]]
+    assert sum("no longer recorded" in x for x in logs) == 1
+    assert sum(x.startswith("tick") for x in logs) == 12  # the rest of the flight is still written

@@ -312,6 +312,13 @@ class RecordConfig(BaseModel):
     )
     flush_s: float = Field(1.0, gt=0, le=1.0, description="close the open chunk and flush the file this often")
     jpeg_quality: int = Field(80, ge=10, le=100, description="query overlays encoded for the record")
+    fpv_max_mb: float = Field(
+        500.0,
+        ge=0,
+        le=100_000,
+        description="a flight's FPV frames stop being recorded past this many MB (~0.25 MB/s while watched; "
+        "telemetry, plans and queries go on); 0: none",
+    )
 
 
 class SafetyConfig(BaseModel):

@@ -133,6 +133,7 @@ class FlightRecorder:
         flush_s: float = 1.0,
         jpeg_quality: int = 80,
         mode_params: dict | None = None,
+        fpv_max_mb: float = 500.0,
     ):
         import foxglove
         from foxglove import channels as fc
@@ -142,6 +143,7 @@ class FlightRecorder:
         self.dead = False
         self._lock = threading.RLock()
         self._jpeg_quality = jpeg_quality
+        self._fpv_left = int(fpv_max_mb * 1e6)  # bytes of FPV frames this record still takes
         self._t0_ns = time.time_ns()
         self._ctx = ctx = foxglove.Context()
         self._writer = foxglove.open_mcap(
@@ -381,6 +383,12 @@ class FlightRecorder:
     def fpv(self, t: float, jpeg: bytes) -> None:
         from foxglove import messages as fm
 
+        if len(jpeg) > self._fpv_left:  # a console watched for hours: the frames stop, the flight's data goes on
+            if self._fpv_left >= 0:
+                self._fpv_left = -1
+                self._event(t, "FPV frames are no longer recorded: this record reached record.fpv_max_mb", warn=True)
+            return
+        self._fpv_left -= len(jpeg)
         self._log(
             "/fpv/image", fm.CompressedImage(timestamp=self._stamp(t), frame_id="fpv", data=jpeg, format="jpeg"), t
         )
@@ -527,6 +535,7 @@ def open_recorder(settings, scene, kind: str, meta: dict | None = None, path: Pa
             flush_s=rc.flush_s,
             jpeg_quality=rc.jpeg_quality,
             mode_params={m.key: settings.modes.params(m.key).model_dump(mode="json") for m in MODES},
+            fpv_max_mb=rc.fpv_max_mb,
         )
     except Exception as e:
         where = path or rc.dir
