@@ -60,10 +60,10 @@ def offline():
 
 def test_held_out_accuracy(offline):
     """The held-out part, never tuned on: every line that fits no mode answered none, and >= 98 % named right
-    (measured: 870/887 = 98.1 %; misses listed in README). The floor is what is measured, so that a change
-    that loses lines fails; blind writers' lines score 700/717 = 97.6 %, the project's own 170/170. Per mode
-    >= 95 %: technical words ("geodesic", "medial axis") and a few speed idioms are misses left as they are
-    (safe_center 135/141)."""
+    (measured: 1222/1246 = 98.1 %; misses listed in README). The floor is what is measured, so that a change
+    that loses lines fails; blind writers' lines score 1052/1076 = 97.8 %, the project's own 170/170. Per mode
+    >= 95 %: technical words ("geodesic", "medial axis") and speed idioms ("put the hammer down", "go like
+    hell") are misses left as they are (aggressive 155/163)."""
     res = score(offline, HELDOUT)
     assert res["accuracy"] >= 0.98, res["misses"]
     assert res["per_mode"]["none"]["accuracy"] == 1.0, res["misses"]

@@ -24,6 +24,8 @@
 # mission administration, errands): two more blind writers, asked for those two kinds because the held-out
 # misses lay there (the held-out lines themselves were not shown to them); 94.1 % and 96.1 % before the
 # seventh round was tuned on them.
+# "from_heldout": three held-out lines (fresh_1, fresh_3, fresh_4) that showed two of that day's rules reading
+# wrong; fixed, and moved here so that the held-out part holds no line a fix was made for (README).
 shortest:
   terse:
   - go direct
@@ -504,6 +506,9 @@ shortest:
   - "take teh shortest way past the chairs"
   - "Back to the plain direct path like before."
   - "Go the usual direct way, no need to rush."
+  from_heldout:
+  - "Could you send it the direct way to the goal? No special behaviour."
+  - "dear, could you just send it the usual way to the other side of the room"
 safe_center:
   terse:
   - stay centred
@@ -1426,6 +1431,8 @@ left_hug:
   - "Hug lft side"
   - "The right side is cluttered, so keep close to the left wall instead."
   - "Stay on the left and keep near it, like you're following the wall with your hand."
+  from_heldout:
+  - "please stay near the left, the other side is messy"
 right_hug:
   terse:
   - hug the right

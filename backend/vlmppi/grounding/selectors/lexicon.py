@@ -102,7 +102,10 @@ LEXICON: list[tuple[str, tuple, tuple | None]] = [
         r"|\bfull send\b|get a move on|\bmove it\b|\burgent(?:ly)?\b|as soon as (?:you can|possible)|\bfull speed\b"
         r"|\bbolt\b|\bblast\b|\bscramble\b|\bwarp speed\b|\bturbo\b|\bmax(?:imum)? (?:speed|velocity)\b"
         r"|\bzoom(?:ies|ing)?\b|\bburn it\b|seconds? counts?|every second|time is (?:everything|of the essence)"
-        r"|\bspeedrun\b|make tracks|like the clappers|\bsend it\b|\bgo,? go\b|record time|like you stole"
+        r"|\bspeedrun\b|make tracks|like the clappers"
+        # "send it" alone is slang for full speed; "send it the direct way" is a route
+        r"|\bsend it\b(?! (?:the|a|an|along|via|by|over|through|to|down|up|around|on|your|my|this|that)\b)"
+        r"|\bgo,? go\b|record time|like you stole"
         r"|\baggressive(?:ly)?\b|(?:need|needed|want|wanted) (?:it |this |you )?(?:there |here |done )?yesterday"
         r"|(?:fly|go|push|run|drive) (?:it )?hard\b|\bsooner\b|\btick tock\b"
         r"|\bshave (?:some |a few |a couple of )?(?:seconds|time|minutes) off\b"

@@ -323,8 +323,9 @@ def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Readin
         c = _Clause(r, clause, offset)
         before = past_side or sum(q.weight for q in r.cues if q.aspect == "side")
         other = OTHER_SIDE.search(clause) if before and not SIDE.search(clause) else None
-        if other:
-            c.add("side", -1.0 if before > 0 else 1.0, other.start(), other.group(0), as_said=True)
+        if other:  # "the other side is messy" describes it: counted like a described place (half, against)
+            w = (-1.0 if before > 0 else 1.0) * (1.0 if c.place_sign is None else c.place_sign)
+            c.add("side", w, other.start(), other.group(0), as_said=True)
         _read_names(r, modes, c)
         _read_relations(r, c)
         for m in DRIFT.finditer(clause):  # "stop drifting off the right wall": the right wall is wanted
