@@ -18,6 +18,11 @@ from fake_vlm import free_port
 THREAD_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "VLMPPI_PLANNING__THREADS": "1", "MUJOCO_GL": "egl"}
 
 
+def over_dining_table(x: float, y: float, margin: float = 0.1) -> bool:
+    """Within the apartment's dining-table top (x 4.7..5.9, y -0.15..0.75) grown by the drone's radius."""
+    return 4.7 - margin <= x <= 5.9 + margin and -0.15 - margin <= y <= 0.75 + margin
+
+
 def until(pred, timeout: float, what: str):
     """pred()'s first truthy value, polled every 0.1 s for ``timeout`` seconds; else an AssertionError."""
     deadline = time.monotonic() + timeout

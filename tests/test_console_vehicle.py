@@ -8,7 +8,7 @@ import httpx
 import pytest
 
 from console_server import ConsoleServer
-from sim_vehicle import THREAD_ENV, SimVehicle
+from sim_vehicle import THREAD_ENV, SimVehicle, over_dining_table
 from test_console_browser import ARGS, CHROMIUM
 from vlmppi.runtime.records import read_record
 
@@ -83,7 +83,7 @@ def test_serve_mavlink_land_above_the_table_moves_to_free_floor_first():
             s = sv.wait_for(lambda s: not s["armed"], 90, "the landing beside the table")
             x, y, z = s["position"]
             assert s["crashes"] == [] and z < 0.05, s
-            assert not (4.6 <= x <= 6.0 and -0.25 <= y <= 0.85), s  # not on the table top (footprint + radius)
+            assert not over_dining_table(x, y), s
             events = httpx.get(server.url + "/api/events", timeout=10).json()
             texts = [e["text"] for e in (events["events"] if isinstance(events, dict) else events)]
             assert any("to free floor before landing" in t for t in texts), texts

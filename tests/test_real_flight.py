@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from sim_vehicle import SimVehicle, vlmppi_env
+from sim_vehicle import SimVehicle, over_dining_table, vlmppi_env
 from vlmppi.runtime.records import read_record
 
 SIM_FLIGHT_KEYS = (  # what `vlmppi fly --prompt ... --json` prints for a sim flight
@@ -193,8 +193,7 @@ def test_the_landing_at_a_goal_above_the_table_moves_to_free_floor_first(cloud):
         s = sv.wait_for(lambda s: not s["armed"], 60, "the landing beside the table")
         x, y, z = s["position"]
         assert s["crashes"] == [] and z < 0.05, s
-        table = 4.7 - 0.1 <= x <= 5.9 + 0.1 and -0.15 - 0.1 <= y <= 0.75 + 0.1  # the top's footprint and radius
-        assert not table, s
+        assert not over_dining_table(x, y), s
 
 
 def test_vlmppi_killed_mid_flight_ardupilot_stops_and_hovers_in_guided(cloud):

@@ -15,7 +15,8 @@ import numpy as np
 
 from ..config import Settings
 from ..vehicle.base import VehicleError
-from ..world.landing import plan_landing
+from ..world.geometry import yaw_matrix
+from ..world.landing import LandingPlan, plan_landing
 from ..world.scene import Scene, SceneError
 from .flight import Flight, check_mission, fly_language, fly_mode, world_for
 from .vehicles import geofence_for, make_camera, make_vehicle, with_start
@@ -106,14 +107,26 @@ def fly_real(
             vehicle.close()
 
 
-def land_safely(vehicle, esdf, settings: Settings, speed_mps: float = 0.5, timeout_s: float = 30.0, note=say) -> float:
+def landing_plan(vehicle, esdf, settings: Settings) -> LandingPlan:
+    """Where a real drone can land from where it is (world/landing.py, the same plan as the sim's Land)."""
+    return plan_landing(esdf, vehicle.state().p, settings.vehicle.radius_m, rest_height_m=0.0)
+
+
+def land_safely(
+    vehicle,
+    esdf,
+    settings: Settings,
+    speed_mps: float = 0.5,
+    timeout_s: float = 30.0,
+    note=say,
+    plan: LandingPlan | None = None,
+) -> float:
     """The autopilot's LAND over free floor. An autopilot lands straight down where it is; above a table or boxes
     that is onto them, so the drone first moves at its altitude to the nearest free spot the map shows
-    (world/landing.py, the same plan as the sim's Land), with our velocity setpoints at <= speed_mps, and LAND
-    starts there. With no free floor within reach it is refused (VehicleError): the drone is left hovering.
+    (``landing_plan``; ``plan`` when the caller has made it), with our velocity setpoints at <= speed_mps, and
+    LAND starts there. With no free floor within reach it is refused (VehicleError): the drone is left hovering.
     Returns how far it moved."""
-    st = vehicle.state()
-    plan = plan_landing(esdf, st.p, settings.vehicle.radius_m, rest_height_m=0.0)
+    plan = plan or landing_plan(vehicle, esdf, settings)
     if not plan.ok:
         raise VehicleError(f"no landing here: {plan.reason}")
     if plan.moved_m > 0:
@@ -130,8 +143,7 @@ def land_safely(vehicle, esdf, settings: Settings, speed_mps: float = 0.5, timeo
                 raise VehicleError(f"did not reach the free spot ({spot[0]:.2f}, {spot[1]:.2f}) in {timeout_s:.0f} s")
             dist = float(np.linalg.norm(d))
             v = d / max(dist, 1e-9) * min(speed_mps, 1.5 * dist)  # straight at it, slowing in its last 0.3 m
-            c, s_ = np.cos(st.yaw), np.sin(st.yaw)
-            vehicle.command(np.array([c * v[0] + s_ * v[1], -s_ * v[0] + c * v[1], v[2]]), 0.0)  # heading frame
+            vehicle.command(yaw_matrix(st.yaw).T @ v, 0.0)  # in the heading frame
             vehicle.advance(0.05)
         vehicle.command(np.zeros(3), 0.0)
     vehicle.land()

@@ -604,13 +604,12 @@ class MissionService(FrameSource):
         """The autopilot's LAND, where the map shows free floor below; above a table or boxes the drone first
         moves at its altitude to the nearest free spot (real_flight.land_safely, on its own thread: the loop
         goes on publishing); with none within reach it is refused and the drone holds."""
-        from ..world.landing import plan_landing
-        from .real_flight import land_safely
+        from .real_flight import land_safely, landing_plan
 
         if self._landing is not None and self._landing.is_alive():
             return "landing"
         v = self._real_vehicle
-        plan = plan_landing(self.loop.esdf, v.state().p, self.settings.vehicle.radius_m, rest_height_m=0.0)
+        plan = landing_plan(v, self.loop.esdf, self.settings)
         if not plan.ok:
             if self.active:
                 self.loop.hold(v.state(), f"land refused: {plan.reason}", kind="operator")
@@ -626,10 +625,9 @@ class MissionService(FrameSource):
 
         def move_then_land():
             try:
-                land_safely(v, self.loop.esdf, self.settings, note=lambda text: self.events_note("land", text))
+                land_safely(v, self.loop.esdf, self.settings, note=self._safety_note, plan=plan)
             except Exception as e:  # the move failed (link, timeout): the autopilot's own land, where it is
-                log.warning("moving to free floor failed (%s): the autopilot lands where the drone is", e)
-                self.events_note("land", f"moving to free floor failed ({e}): the autopilot lands here", "warning")
+                self._safety_note(f"moving to free floor failed ({e}): the autopilot lands here", "warning")
                 try:
                     v.land()
                 except Exception:
@@ -639,10 +637,10 @@ class MissionService(FrameSource):
         self._landing.start()
         return "landing"
 
-    def events_note(self, kind: str, text: str, level: str = "info") -> None:
-        """A safety action of the vehicle outside a mission's loop, in the event list (and the log)."""
-        log.info("%s: %s", kind, text)
-        self.events.emit(None, "safety", kind, text, level)
+    def _safety_note(self, text: str, level: str = "info") -> None:
+        """What the landing does outside a mission's loop, in the event list (and the log)."""
+        log.log(logging.WARNING if level == "warning" else logging.INFO, "land: %s", text)
+        self.events.emit(None, "safety", "land", text, level)
 
     def reset(self) -> str:
         who = operator_client.get()

@@ -425,10 +425,10 @@ FOREIGN = {
     "hizli": "fast", "acele": "hurry", "yavas": "slowly", "sag": "right", "sol": "left", "duvar": "wall",
     "duvara": "wall", "yuksek": "high", "dikkatli": "careful", "yakin": "close", "git": "go",
 }  # fmt: skip
-# a few Japanese cue words (operators type them amid English)
-KANJI = {"左": " left ", "右": " right ", "壁": " wall ", "真ん中": " middle ", "慎重": " careful ",
+# cue words of languages in other scripts that operators type amid English (Japanese, Chinese, Korean,
+# Russian, Hindi, Arabic), replaced wherever they occur (these scripts glue particles and prefixes on)
+OTHER_SCRIPTS = {"左": " left ", "右": " right ", "壁": " wall ", "真ん中": " middle ", "慎重": " careful ",
          "全速力": " full speed ", "天井": " ceiling ", "最短": " shortest ", "高く": " high ",
-         # Chinese, Korean, Russian, Hindi (Devanagari), Arabic: cue words typed amid English
          "墙": " wall ", "快": " fast ", "慢": " slowly ", "小心": " careful ", "中间": " middle ",
          "直接": " directly ", "왼쪽": " left ", "오른쪽": " right ", "벽": " wall ", "빨리": " fast ",
          "천천히": " slowly ", "조심": " careful ",

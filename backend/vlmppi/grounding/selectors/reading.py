@@ -25,7 +25,7 @@ from __future__ import annotations
 import re
 import unicodedata
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 from .lexicon import (
     AFTER_NAME,
@@ -46,7 +46,6 @@ from .lexicon import (
     HOMOPHONES,
     IMPERATIVE,
     INDEX,
-    KANJI,
     LEFT_WORDS,
     LEXICON,
     LOCATIVE,
@@ -58,6 +57,7 @@ from .lexicon import (
     NUMBER_WORDS,
     OBSTRUCTION,
     OFF_TOPIC,
+    OTHER_SCRIPTS,
     OTHER_SIDE,
     PAST,
     PEOPLE,
@@ -120,7 +120,7 @@ class Reading:
 
 def normalise(text: str) -> str:
     t = text.lower().replace("\u2019", "'").replace("\u2018", "'").replace("\u0131", "i")  # Turkish dotless i
-    for word, english in KANJI.items():
+    for word, english in OTHER_SCRIPTS.items():
         t = t.replace(word, english)
     for word, english in SCRIPT_WORDS.items():
         t = re.sub(r"(?<!\w)" + word + r"(?!\w)", f" {english} ", t)
@@ -321,9 +321,9 @@ def read(text: str, modes, object_words: frozenset[str] = frozenset()) -> Readin
             past_side = sum(1.0 if m.group(1) in LEFT_WORDS else -1.0 for m in SIDE.finditer(clause)) or past_side
             continue
         c = _Clause(r, clause, offset)
-        before = past_side or sum(q.weight for q in r.cues if q.aspect == "side")
-        other = OTHER_SIDE.search(clause) if before and not SIDE.search(clause) else None
-        if other:  # "the other side is messy" describes it: counted like a described place (half, against)
+        other = None if SIDE.search(clause) else OTHER_SIDE.search(clause)
+        before = (past_side or sum(q.weight for q in r.cues if q.aspect == "side")) if other else 0.0
+        if other and before:  # "the other side is messy" describes it: counted like a described place (half, against)
             w = (-1.0 if before > 0 else 1.0) * (1.0 if c.place_sign is None else c.place_sign)
             c.add("side", w, other.start(), other.group(0), as_said=True)
         _read_names(r, modes, c)
@@ -366,10 +366,6 @@ class _Clause:
 
     def __init__(self, r: Reading, clause: str, offset: int):
         self.r, self.text, self.offset = r, clause, offset
-        # the clause and the one after it: "keep the cases on your left, close to them"
-        sep = CLAUSE.match(r.text, offset + len(clause))
-        nxt = CLAUSE.search(r.text, sep.end()) if sep else None
-        self.with_next = r.text[offset : nxt.start() if nxt else len(r.text)]
         self.spans = _negation_spans(clause)
         self.taken = [False] * (len(clause) + 1)
         # a clause that says where things are: its place words count half, and against the place unless
@@ -383,6 +379,14 @@ class _Clause:
         elif PEOPLE.search(clause) and not IMPERATIVE.search(clause):  # "crowd by the machines on the right"
             self.place_sign = -0.5
         self.heading = bool(HEADING.search(clause))  # "turn left ninety degrees": a heading, not a side
+
+    @cached_property
+    def with_next(self) -> str:
+        """The clause and the one after it: "keep the cases on your left, close to them"."""
+        r, end = self.r, self.offset + len(self.text)
+        sep = CLAUSE.match(r.text, end)
+        nxt = CLAUSE.search(r.text, sep.end()) if sep else None
+        return r.text[self.offset : nxt.start() if nxt else len(r.text)]
 
     def add(self, aspect: str, weight: float, start: int, matched: str, as_said: bool = False) -> None:
         if self.place_sign is not None and not as_said and PLACE_WORDS.search(matched):
