@@ -116,14 +116,14 @@ def land_safely(
     vehicle,
     esdf,
     settings: Settings,
-    speed_mps: float = 0.5,
+    max_speed_mps: float = 0.5,
     timeout_s: float = 30.0,
     note=say,
     plan: LandingPlan | None = None,
 ) -> float:
     """The autopilot's LAND over free floor. An autopilot lands straight down where it is; above a table or boxes
     that is onto them, so the drone first moves at its altitude to the nearest free spot the map shows
-    (``landing_plan``; ``plan`` when the caller has made it), with our velocity setpoints at <= speed_mps, and
+    (``landing_plan``; ``plan`` when the caller has made it), with our velocity setpoints at <= max_speed_mps, and
     LAND starts there. With no free floor within reach it is refused (VehicleError): the drone is left hovering.
     Returns how far it moved."""
     plan = plan or landing_plan(vehicle, esdf, settings)
@@ -142,7 +142,7 @@ def land_safely(
                 vehicle.command(np.zeros(3), 0.0)
                 raise VehicleError(f"did not reach the free spot ({spot[0]:.2f}, {spot[1]:.2f}) in {timeout_s:.0f} s")
             dist = float(np.linalg.norm(d))
-            v = d / max(dist, 1e-9) * min(speed_mps, 1.5 * dist)  # straight at it, slowing in its last 0.3 m
+            v = d / max(dist, 1e-9) * min(max_speed_mps, 1.5 * dist)  # straight at it, slowing in its last 0.3 m
             vehicle.command(yaw_matrix(st.yaw).T @ v, 0.0)  # in the heading frame
             vehicle.advance(0.05)
         vehicle.command(np.zeros(3), 0.0)
